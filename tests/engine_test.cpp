@@ -238,6 +238,35 @@ TEST(EngineDeterminism, OneAndTwoThreadsGiveIdenticalBits) {
     EXPECT_EQ(io::contacts_csv(one), io::contacts_csv(two));
 }
 
+TEST(EngineDeterminism, SeparationCacheDoesNotChangeTheBits) {
+    // The cached separating axes only short-cut proofs of separation (collide()'s hint), so a run
+    // without them takes the same steps to the bit; long enough that the pairs settle into
+    // contact and near-contact, where the hints are kept and used.
+    const Config config = small_pour_config(50, 0.05, 0.1);
+    TimeStepChoice choice = choose_time_step(config);
+    SimulationSettings settings = simulation_settings(config, choice);
+    settings.threads = 2;
+    Simulation cached(settings);
+    settings.separation_cache = false;
+    Simulation plain(settings);
+    cached.insert_particles(config);
+    plain.insert_particles(config);
+    for (int k = 0; k < 1500; ++k) {
+        cached.step();
+        plain.step();
+    }
+    EXPECT_GT(cached.timings().cached_separations, 0);
+    EXPECT_EQ(plain.timings().cached_separations, 0);
+    ASSERT_GT(cached.pair_contacts().size(), 0u);
+    const std::size_t n = cached.size();
+    EXPECT_EQ(std::memcmp(cached.positions().data(), plain.positions().data(), n * sizeof(Vec3)), 0);
+    EXPECT_EQ(std::memcmp(cached.angular_momenta().data(), plain.angular_momenta().data(),
+                          n * sizeof(Vec3)),
+              0);
+    EXPECT_EQ(io::packing_csv(cached), io::packing_csv(plain));
+    EXPECT_EQ(io::contacts_csv(cached), io::contacts_csv(plain));
+}
+
 // ---- Set-up errors -------------------------------------------------------------------------
 
 TEST(EngineSetup, TooManyParticlesForTheFillRegionIsRefusedWithNumbers) {

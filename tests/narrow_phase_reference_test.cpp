@@ -11,6 +11,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <mutex>
 #include <numbers>
@@ -89,6 +90,8 @@ struct Outcome {
     testing::FclPairResult fcl;
     ReferenceContact ref;
     ContactGeometry narrow;
+    ContactGeometry hinted;  // collide() with the hint left by a call one small step before
+    bool hint_used = false;  // that hint was kept: it proved the separation by itself
 };
 
 struct FamilyData {
@@ -130,6 +133,17 @@ FamilyData compute_family(PairFamily family) {
         o.ref = reference_of(generated[u].pair);
         const auto& p = generated[u].pair;
         o.narrow = collide(p.cylinder_i, p.pose_i, p.cylinder_j, p.pose_j);
+        // As the engine calls it: j one small step further out along the shift (a DEM step
+        // moves a particle ~1e-6 of its size), then the pair itself with the hint that left.
+        const double size = p.cylinder_i.radius + p.cylinder_i.length;
+        Pose before = p.pose_j;
+        before.position = before.position + (1e-5 * size) * generated[u].shift_direction;
+        SeparationHint hint;
+        collide(p.cylinder_i, p.pose_i, p.cylinder_j, before, hint);
+        const SeparationHint left = hint;
+        o.hinted = collide(p.cylinder_i, p.pose_i, p.cylinder_j, p.pose_j, hint);
+        o.hint_used = (left.x != 0.0f || left.y != 0.0f || left.z != 0.0f) && left.x == hint.x &&
+                      left.y == hint.y && left.z == hint.z;
     }
     std::printf(
         "[%s] %zu pairs: generated in %.1f s, FCL in %.1f s (%zu unknown, %zu child "
@@ -565,6 +579,29 @@ TEST_P(NarrowPhaseFamily, CollideAgreesWithFcl) {
 TEST_P(NarrowPhaseFamily, CollideDepthAndNormalMatchReference) {
     check_collide_depth_and_normal_match_reference(data().outcomes, name());
     check_reference_is_minimal_at_collide_normals(data().outcomes, name());
+}
+
+// The separation hint of the engine's temporal coherence only short-cuts a proof of separation:
+// with it, collide() gives the same bits as without, and it does short-cut some pairs.
+TEST_P(NarrowPhaseFamily, SeparationHintNeverChangesTheResult) {
+    std::size_t differing = 0, used = 0;
+    for (const Outcome& o : data().outcomes) {
+        used += o.hint_used ? 1 : 0;
+        const ContactGeometry& a = o.narrow;
+        const ContactGeometry& b = o.hinted;
+        const bool same = a.touching == b.touching && a.scenario == b.scenario &&
+                          std::memcmp(&a.overlap, &b.overlap, sizeof a.overlap) == 0 &&
+                          std::memcmp(&a.normal, &b.normal, sizeof a.normal) == 0 &&
+                          std::memcmp(&a.point, &b.point, sizeof a.point) == 0;
+        if (!same && differing++ < 5)
+            ADD_FAILURE() << name() << " pair " << o.generated.index << ": touching "
+                          << a.touching << " vs " << b.touching << ", overlap " << a.overlap
+                          << " vs " << b.overlap;
+    }
+    EXPECT_EQ(differing, 0u) << name();
+    EXPECT_GT(used, 0u) << name();
+    std::printf("[%s] separation hint proved %zu of %zu pairs separated by itself\n",
+                name().c_str(), used, data().outcomes.size());
 }
 
 INSTANTIATE_TEST_SUITE_P(Families, NarrowPhaseFamily,

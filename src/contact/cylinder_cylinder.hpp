@@ -29,10 +29,35 @@
 
 namespace cylpack {
 
+using detail::SeparationHint;
+
+namespace detail {
+
+// The separation proven by best.separating, kept as the pair's hint for its next call.
+CYLPACK_HD ContactGeometry separated(const BestDirection& best, SeparationHint& hint) {
+    hint = {static_cast<float>(best.separating.x), static_cast<float>(best.separating.y),
+            static_cast<float>(best.separating.z)};
+    return {};
+}
+
+// A cached direction accepted as a proof of separation only where f is below this (m) along it.
+// The search below finds the global minimum of f to rounding (~1e-16 size), so wherever the hint
+// gives f < -margin the search would also have found some f < 0 and returned no contact: the
+// result is the same with or without the hint, and the hint only saves the search. Between -margin
+// and 0 the full search decides.
+inline constexpr double hint_margin_fraction = 1e-9;
+
+}  // namespace detail
+
 // Contact between cylinder i at pose_i and cylinder j at pose_j; normal from i towards j, overlap
 // the penetration depth (m), point midway between the deepest points (contact_geometry.hpp).
+// hint: the caller's memory for this pair (temporal coherence). On entry a nonzero hint is tried
+// first as a separating direction; on return it holds the direction that proved the pair
+// separated, or zero where the pair touches. Bounding spheres apart leave it as it was. The
+// result does not depend on the hint (detail::hint_margin_fraction).
 CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_i,
-                                   const Cylinder& cylinder_j, const Pose& pose_j) {
+                                   const Cylinder& cylinder_j, const Pose& pose_j,
+                                   SeparationHint& hint) {
     using namespace detail;
     const Vec3 offset = pose_j.position - pose_i.position;
     const double reach = bounding_radius(cylinder_i) + bounding_radius(cylinder_j);
@@ -44,25 +69,32 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
     const PairFrame pair{cylinder_i, cylinder_j, normalized(axis(pose_i)), normalized(axis(pose_j)),
                          offset, 1e-14 * size};
     const Vec3 axis_i = pair.axis_i, axis_j = pair.axis_j;
+    if (hint.x != 0.0f || hint.y != 0.0f || hint.z != 0.0f) {
+        const Vec3 n = normalized(Vec3{hint.x, hint.y, hint.z});
+        const double value = support_extent(cylinder_i, axis_i, n) +
+                             support_extent(cylinder_j, axis_j, n) - std::fabs(dot(n, offset));
+        if (value < -hint_margin_fraction * size) return {};
+        hint = {};
+    }
     BestDirection best;
 
     // (a), (b): closed-form candidates, cheapest first, also the fast rejection of most
     // separated pairs whose bounding spheres overlap.
     consider(pair, axis_i, best);
     consider(pair, axis_j, best);
-    if (best.separated) return {};
+    if (best.separated) return separated(best, hint);
     const Vec3 crossing = cross(axis_i, axis_j);
     const double crossing_norm = norm(crossing);
     if (crossing_norm > feature_angle_tolerance) consider(pair, crossing / crossing_norm, best);
     const Vec3 across_i = reject(offset, axis_i), across_j = reject(offset, axis_j);
     if (norm_squared(across_i) > 0.0) consider(pair, normalized(across_i), best);
     if (norm_squared(across_j) > 0.0) consider(pair, normalized(across_j), best);
-    if (best.separated) return {};
+    if (best.separated) return separated(best, hint);
 
     // Cheap certificates before any iterative search: alternating projections either put a
     // point in both bodies (overlap proven) or give axes along the gap, often separating.
     bool overlap_proven = overlap_witness_or_separation(pair, best, 1);
-    if (best.separated) return {};
+    if (best.separated) return separated(best, hint);
 
     // (c), (d): band circles, skipped where a lower bound of f over the whole circle shows that
     // it cannot beat the best so far (consider() would keep the old best anyway).
@@ -74,13 +106,13 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
         !solve_band_circle(pair, axis_i, axis_j, cylinder_j, best) &&
         cylinder_i.radius < best.value - pair.tie_margin)
         search_band_circle(pair, axis_i, cylinder_i.radius, axis_j, cylinder_j, best);
-    if (best.separated) return {};
+    if (best.separated) return separated(best, hint);
     if (band_circle_lower_bound(pair, axis_j, cylinder_j.radius, axis_i, cylinder_i) <
             best.value - pair.tie_margin &&
         !solve_band_circle(pair, axis_j, axis_i, cylinder_i, best) &&
         cylinder_j.radius < best.value - pair.tie_margin)
         search_band_circle(pair, axis_j, cylinder_j.radius, axis_i, cylinder_i, best);
-    if (best.separated) return {};
+    if (best.separated) return separated(best, hint);
 
     // A point in both bodies proves that they overlap, so that no f < 0 remains to be found; then
     // a rim pair can only hold the minimiser if its two rim circles come within the best depth of
@@ -120,8 +152,8 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
                   rim_crossing_possible(rim_j, axis_j, cylinder_j.radius, rim_i, axis_i,
                                         cylinder_i.radius, within)))
                 continue;
-            search_rim_pair(pair, sigma_i, sigma_j, best);
-            if (best.separated) return {};
+            search_rim_pair(pair, sigma_i, sigma_j, best, overlap_proven);
+            if (best.separated) return separated(best, hint);
         }
     }
     if (!(best.value > 0.0)) return {};
@@ -182,6 +214,13 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
         }
     }
     return result;
+}
+
+// The same without memory between calls.
+CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_i,
+                                   const Cylinder& cylinder_j, const Pose& pose_j) {
+    SeparationHint hint;
+    return collide(cylinder_i, pose_i, cylinder_j, pose_j, hint);
 }
 
 }  // namespace cylpack

@@ -41,11 +41,20 @@ struct PairFrame {
     double tie_margin;  // a later candidate replaces the best only when lower by this (m)
 };
 
+// A direction kept by the caller between calls for one pair (temporal coherence): the direction
+// whose f < 0 proved the pair separated at its last call, zero where none did. Any nonzero vector
+// is a valid start: f is positively homogeneous, so f < 0 along it proves separation wherever it
+// came from. Floats, since it is only a guess: 12 bytes per candidate pair.
+struct SeparationHint {
+    float x = 0.0f, y = 0.0f, z = 0.0f;
+};
+
 // The lowest directional overlap found so far and its normal (oriented so that n.d >= 0).
 struct BestDirection {
     double value = HUGE_VAL;
     Vec3 normal{};
     bool separated = false;  // some f < 0 was seen: a proof of separation
+    Vec3 separating{};       // the first direction with f < 0
 };
 
 CYLPACK_HD double directional_overlap(const PairFrame& pair, Vec3 n) {
@@ -58,7 +67,10 @@ CYLPACK_HD double directional_overlap(const PairFrame& pair, Vec3 n) {
 CYLPACK_HD double consider(const PairFrame& pair, Vec3 n, BestDirection& best) {
     if (dot(n, pair.offset) < 0.0) n = -n;
     const double value = directional_overlap(pair, n);
-    if (value < 0.0) best.separated = true;
+    if (value < 0.0 && !best.separated) {
+        best.separated = true;
+        best.separating = n;
+    }
     if (value < best.value - pair.tie_margin) {
         best.value = value;
         best.normal = n;
@@ -280,8 +292,14 @@ CYLPACK_HD bool solve_band_circle(const PairFrame& pair, Vec3 band_axis, Vec3 ot
     double nearest_squared = p1 * p1 + p2 * p2;
     // Ellipses: query point -centre, reflected into the first quadrant of the semi-axis frame
     // (major along e2, minor along e1).
+    // The nearer rim ellipse first; the other is skipped when its bounding circle (radius R_o
+    // about its centre) lies beyond the nearest point so far, as it then cannot be nearer (nor
+    // hold the band axis, whose distance 0 is below that bound).
+    const double near_sign = d1 * half > 0.0 ? -1.0 : 1.0;
     for (int side = 0; side < 2; ++side) {
-        const double c1 = side == 0 ? d1 + half : d1 - half;
+        const double c1 = d1 + (side == 0 ? near_sign : -near_sign) * half;
+        const double reach = std::sqrt(c1 * c1 + d2 * d2) - major;
+        if (reach > 0.0 && reach * reach > nearest_squared * (1.0 + 1e-9)) continue;
         double x0, x1;
         if (minor > 1e-9 * major) {
             if (!nearest_on_ellipse_outside(major, minor, std::fabs(d2), std::fabs(c1), x0, x1))
@@ -431,7 +449,7 @@ inline constexpr int rim_max_halvings = 14;
 inline constexpr int rim_halving_budget = 96;  // extra samples per branch
 
 CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& circles,
-                                  BestDirection& best) {
+                                  BestDirection& best, bool overlap_proven) {
     constexpr int count = rim_samples;
     constexpr double spacing = two_pi / count;
     RimSample samples[count + 1];
@@ -456,7 +474,11 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
     const double scale = r_a + r_b;
     double smallest = HUGE_VAL;
     for (int k = 0; k < count; ++k) smallest = std::fmin(smallest, samples[k].distance);
-    const double floor_limit = circles.branch > 0.0 ? smallest : 0.0;
+    // Intervals are resolved down to distance best (the depth can only be lower at a critical
+    // point within best) and, on the near branch, down to the smallest sample, since the global
+    // minimum of the near distance may prove separation. A point in both bodies (overlap_proven)
+    // rules separation out: f >= 0 everywhere, so only critical points within best matter.
+    const double floor_limit = circles.branch > 0.0 && !overlap_proven ? smallest : 0.0;
     const double offset_in_plane = norm(circles.delta - dot(circles.delta, cross(circles.u, circles.v)) *
                                                             cross(circles.u, circles.v));
     // Slopes below this are rounding (|G| ~ |gap| R_a with |gap| at the 1e-15 relative level).
@@ -545,8 +567,9 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
 }
 
 // Rim sigma_i of i against rim sigma_j of j, both branches where they can matter.
+// overlap_proven: a point in both bodies is known (search_rim_branch).
 CYLPACK_HD void search_rim_pair(const PairFrame& pair, double sigma_i, double sigma_j,
-                                BestDirection& best) {
+                                BestDirection& best, bool overlap_proven) {
     const Vec3 centre_i = (sigma_i * 0.5 * pair.cylinder_i.length) * pair.axis_i;
     const Vec3 centre_j = pair.offset + (sigma_j * 0.5 * pair.cylinder_j.length) * pair.axis_j;
     const bool i_smaller = pair.cylinder_i.radius <= pair.cylinder_j.radius;
@@ -558,11 +581,11 @@ CYLPACK_HD void search_rim_pair(const PairFrame& pair, double sigma_i, double si
                            i_smaller ? pair.cylinder_j.radius : pair.cylinder_i.radius,
                            1.0};
     orthonormal_basis(i_smaller ? pair.axis_i : pair.axis_j, circles.u, circles.v);
-    search_rim_branch(pair, circles, best);
+    search_rim_branch(pair, circles, best, overlap_proven);
     if (best.separated) return;
     if (best.value >= circles.radius_b) {  // the far branch keeps P_a at least R_b from P_b
         circles.branch = -1.0;
-        search_rim_branch(pair, circles, best);
+        search_rim_branch(pair, circles, best, overlap_proven);
     }
 }
 
@@ -616,13 +639,18 @@ CYLPACK_HD bool overlap_witness_or_separation(const PairFrame& pair, BestDirecti
 }
 
 // With overlap proven (f >= 0 everywhere), a rim-rim critical point with f <= best has
-// P_i - P_j = f n, so P_i on rim circle i lies within best of rim circle j: within best of the
-// plane of rim j and at a distance from axis j within best of R_j. Parametrise circle i as
+// P_i - P_j = f n, so P_i on rim circle i lies within best of rim circle j. A point at height z
+// over the plane of rim j and at distance rho from axis j is sqrt(z^2 + (rho - R_j)^2) from that
+// circle, and this distance is 1-Lipschitz in the point. Parametrise circle i as
 // c_i + R_i (cos phi u + sin phi v), u along the part of a_j across a_i; its height over the plane
 // of rim j is h + R_i s cos phi (s = |a_i x a_j|), within best of the plane on at most two arcs
-// cos phi in [(-best - h) / (R_i s), (best - h) / (R_i s)]. Along an arc of length 2 l about its
-// middle point P_m, the distance from axis j (1-Lipschitz in the point) stays within l of that
-// at P_m. Returns false when no arc can reach within best of R_j: the pair is then ruled out.
+// cos phi in [(-best - h) / (R_i s), (best - h) / (R_i s)]. Along a piece of such an arc of length
+// 2 l about its middle point P_m, the distance to circle j stays within l of that at P_m, so a
+// piece whose middle is further than best + l from circle j holds no such P_i; the others are
+// halved a few times (rim_crossing_levels) before the pair is given up as possible. Returns false
+// when no piece can come within best of circle j: the pair is then ruled out.
+inline constexpr int rim_crossing_levels = 4;
+
 CYLPACK_HD bool rim_crossing_possible(Vec3 centre_i, Vec3 axis_i, double radius_i, Vec3 centre_j,
                                       Vec3 axis_j, double radius_j, double best) {
     const double height = dot(axis_j, centre_i - centre_j);
@@ -639,14 +667,30 @@ CYLPACK_HD bool rim_crossing_possible(Vec3 centre_i, Vec3 axis_i, double radius_
     const double c_lo = (-best - height) / amplitude, c_hi = (best - height) / amplitude;
     if (c_lo > 1.0 || c_hi < -1.0) return false;
     const double phi_1 = std::acos(std::fmin(c_hi, 1.0)), phi_2 = std::acos(std::fmax(c_lo, -1.0));
-    const double middle = 0.5 * (phi_1 + phi_2), half_arc = 0.5 * radius_i * (phi_2 - phi_1);
     const Vec3 u = w / s, v = cross(axis_i, u);
-    const double cm = std::cos(middle), sm = std::sin(middle);
-    for (int side = 0; side < 2; ++side) {
-        const Vec3 point = centre_i + radius_i * (cm * u + (side == 0 ? sm : -sm) * v);
-        const Vec3 r = point - centre_j;
-        const double rho = norm(r - dot(r, axis_j) * axis_j);
-        if (rho - half_arc <= radius_j + best && rho + half_arc >= radius_j - best) return true;
+    // Pieces [middle - half, middle + half] (angles) on the arc phi in [phi_1, phi_2] and its
+    // mirror image; a stack of at most one piece per level and side.
+    struct Piece {
+        double middle, half;
+        int level;
+    };
+    Piece stack[2 * (rim_crossing_levels + 1)];
+    int top = 0;
+    stack[top++] = {0.5 * (phi_1 + phi_2), 0.5 * (phi_2 - phi_1), 0};
+    stack[top++] = {-0.5 * (phi_1 + phi_2), 0.5 * (phi_2 - phi_1), 0};
+    while (top > 0) {
+        const Piece piece = stack[--top];
+        const Vec3 r = centre_from_j +
+                       radius_i * (std::cos(piece.middle) * u + std::sin(piece.middle) * v);
+        const double z = dot(r, axis_j);
+        const double rho = norm(r - z * axis_j);
+        const double gap = std::sqrt(z * z + (rho - radius_j) * (rho - radius_j));
+        const double reach = radius_i * piece.half;  // arc length either side of the middle
+        if (gap - reach > best) continue;
+        if (gap <= best || piece.level == rim_crossing_levels) return true;
+        const double quarter = 0.5 * piece.half;
+        stack[top++] = {piece.middle + quarter, quarter, piece.level + 1};
+        stack[top++] = {piece.middle - quarter, quarter, piece.level + 1};
     }
     return false;
 }

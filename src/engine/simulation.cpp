@@ -260,7 +260,20 @@ void Simulation::compute_forces() {
                                          : 0.0;
         skin_ = settings_.skin > 0.0 ? settings_.skin : default_skin_fraction * largest;
     }
+    using clock = std::chrono::steady_clock;
+    auto mark = clock::now();
+    const auto lap = [&mark](double& seconds) {
+        const auto now = clock::now();
+        seconds += std::chrono::duration<double>(now - mark).count();
+        mark = now;
+    };
     if (grid_.needs_rebuild(position_)) {
+        const bool carry = settings_.separation_cache && grid_built_ &&
+                           candidate_hint_.size() == grid_.pairs().size();
+        if (carry) {
+            previous_candidates_ = grid_.pairs();
+            std::swap(previous_hint_, candidate_hint_);
+        }
         try {
             grid_.build(box, position_, bounding_radius_, skin_);
         } catch (const std::invalid_argument& error) {
@@ -268,22 +281,57 @@ void Simulation::compute_forces() {
         }
         grid_built_ = true;
         ++rebuilds_;
+        // The hints of the pairs in both lists, by one merge of the two sorted lists.
+        const std::vector<CandidatePair>& fresh = grid_.pairs();
+        candidate_hint_.assign(fresh.size(), SeparationHint{});
+        if (carry) {
+            std::size_t old = 0;
+            for (std::size_t k = 0; k < fresh.size(); ++k) {
+                while (old < previous_candidates_.size() &&
+                       pair_less(previous_candidates_[old], fresh[k]))
+                    ++old;
+                if (old == previous_candidates_.size()) break;
+                if (previous_candidates_[old].i == fresh[k].i &&
+                    previous_candidates_[old].j == fresh[k].j)
+                    candidate_hint_[k] = previous_hint_[old];
+            }
+        }
     }
     const std::vector<CandidatePair>& candidates = grid_.pairs();
     const auto candidate_count = static_cast<std::ptrdiff_t>(candidates.size());
+    // After a restore (the hints are not in the state) or with the cache off: no hints.
+    if (candidate_hint_.size() != candidates.size() || !settings_.separation_cache)
+        candidate_hint_.assign(candidates.size(), SeparationHint{});
+    lap(timings_.neighbor_search);
 
-    // 3. Narrow phase per candidate, each into its own slot.
+    // 3. Narrow phase per candidate, each into its own slot, with the pair's separation hint
+    // (which cannot change the result, only skip the search).
     candidate_geometry_.resize(candidates.size());
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_)
+    const bool use_hints = settings_.separation_cache;
+    std::int64_t cached_separations = 0;
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) \
+    reduction(+ : cached_separations)
     for (std::ptrdiff_t k = 0; k < candidate_count; ++k) {
         const CandidatePair pair = candidates[k];
         const Vec3 x_i = position_[pair.i];
         const Vec3 x_j = x_i + box.minimum_image(position_[pair.j] - x_i);
+        SeparationHint& hint = candidate_hint_[k];
+        const SeparationHint before = hint;
         candidate_geometry_[k] = collide(Cylinder{radius_[pair.i], length_[pair.i]},
                                          Pose{x_i, orientation_[pair.i]},
                                          Cylinder{radius_[pair.j], length_[pair.j]},
-                                         Pose{x_j, orientation_[pair.j]});
+                                         Pose{x_j, orientation_[pair.j]}, hint);
+        if (!use_hints) hint = SeparationHint{};
+        // A nonzero hint left as it was proved the separation (or the bounding spheres were
+        // apart); counted for the diagnostics only.
+        if ((before.x != 0.0f || before.y != 0.0f || before.z != 0.0f) && before.x == hint.x &&
+            before.y == hint.y && before.z == hint.z)
+            ++cached_separations;
     }
+    lap(timings_.narrow_phase);
+    ++timings_.force_computations;
+    timings_.candidate_pairs += candidate_count;
+    timings_.cached_separations += cached_separations;
 
     // Touching pairs in (i, j) order, with the history of the same pair from the last step
     // (both arrays sorted, so one merge pass).
@@ -306,6 +354,8 @@ void Simulation::compute_forces() {
         contacts_.push_back(contact);
     }
     const auto contact_count = static_cast<std::ptrdiff_t>(contacts_.size());
+    timings_.touching_pairs += contact_count;
+    lap(timings_.contact_merge);
 
     // 4. Contact law per contact and against the floor.
 #pragma omp parallel for schedule(static) num_threads(threads_)
@@ -337,6 +387,8 @@ void Simulation::compute_forces() {
         }
     }
 
+    lap(timings_.contact_law);
+
     // 5. CSR index: for each particle its contacts in array order, built serially.
     particle_contact_start_.assign(count + 1, 0);
     for (const PairContact& c : contacts_) {
@@ -353,6 +405,7 @@ void Simulation::compute_forces() {
         particle_contact_entry_[particle_contact_fill_[contacts_[k].i]++] = entry;
         particle_contact_entry_[particle_contact_fill_[contacts_[k].j]++] = entry + 1;
     }
+    lap(timings_.contact_merge);
     const Vec3 gravity = settings_.gravity;
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
@@ -377,6 +430,7 @@ void Simulation::compute_forces() {
     for (const PairContact& c : contacts_) max_overlap_ = std::max(max_overlap_, c.geometry.overlap);
     for (const ContactGeometry& g : wall_geometry_) max_overlap_ = std::max(max_overlap_, g.overlap);
     forces_ready_ = true;
+    lap(timings_.reduction);
 }
 
 void Simulation::update_kinetic_energy() {
@@ -432,6 +486,7 @@ void Simulation::step() {
     if (!forces_ready_) compute_forces();  // the forces of the initial state, once
 
     const PeriodicBox box = settings_.box;
+    auto start = std::chrono::steady_clock::now();
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
         const RigidBodyState state{position_[p], velocity_[p], orientation_[p], angular_momentum_[p]};
@@ -443,7 +498,10 @@ void Simulation::step() {
         angular_velocity_[p] = angular_velocity_world(next, inertia_[p]);
     }
 
+    timings_.integration +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     compute_forces();
+    start = std::chrono::steady_clock::now();
 
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
@@ -459,6 +517,8 @@ void Simulation::step() {
     time_ = static_cast<double>(step_count_) * dt;
     update_kinetic_energy();
     check_safety();
+    timings_.integration +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 bool Simulation::settling_held() const {

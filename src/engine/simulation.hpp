@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "contact/contact_geometry.hpp"
+#include "contact/cylinder_cylinder_detail.hpp"
 #include "contact/cylinder_plane.hpp"
 #include "engine/neighbor_grid.hpp"
 #include "engine/rigid_body.hpp"
@@ -95,6 +96,10 @@ struct SimulationSettings {
     double settling_window_fraction = 0.2;
     double equivalent_diameter = 0.01;   // d_p, m: the settling scale m g d_p
     double max_relative_overlap = 0.1;   // of the smallest particle dimension: beyond, stop
+    // Keep per candidate pair the direction that proved it separated, and test it first next
+    // step (temporal coherence). It only short-cuts a proof of separation, so the results are the
+    // same bits with it off; the switch is there for the test that shows it and for benchmarks.
+    bool separation_cache = true;
 };
 
 // The one material of particles and floor (config material.* and particles.density).
@@ -158,6 +163,25 @@ struct SimulationState {
     std::int64_t settling_window_count = 0;
     double settling_window_sum = 0.0;
     std::int64_t hold_start_step = -1;
+};
+
+// Wall time (s, steady clock) spent in each part of the steps and force computations so far, and
+// what the narrow phase saw. Diagnostics only: not part of the state, never read by the physics.
+struct StepTimings {
+    double integration = 0.0;      // both half steps, kinetic energy, safety checks
+    double neighbor_search = 0.0;  // needs_rebuild and grid builds (with the cache carry-over)
+    double narrow_phase = 0.0;     // collide() of every candidate pair
+    double contact_merge = 0.0;    // touching pairs, history merge, CSR index
+    double contact_law = 0.0;      // pair and floor contact forces (floor narrow phase included)
+    double reduction = 0.0;        // per-particle sums of forces and torques
+    std::int64_t force_computations = 0;
+    std::int64_t candidate_pairs = 0;     // summed over force computations
+    std::int64_t cached_separations = 0;  // candidates rejected by their cached axis
+    std::int64_t touching_pairs = 0;
+    double total() const {
+        return integration + neighbor_search + narrow_phase + contact_merge + contact_law +
+               reduction;
+    }
 };
 
 // Why a run stopped.
@@ -250,6 +274,8 @@ class Simulation {
     double max_overlap() const { return max_overlap_; }
     std::int64_t neighbor_rebuilds() const { return rebuilds_; }
     int thread_count() const { return threads_; }
+    const StepTimings& timings() const { return timings_; }
+    void reset_timings() { timings_ = StepTimings{}; }
     // The mean relative kinetic energy over the settling window (see SimulationSettings), and
     // the criterion in words for the run summary.
     double windowed_relative_kinetic_energy() const;
@@ -277,6 +303,11 @@ class Simulation {
     NeighborGrid grid_;
     double skin_ = 0.0;
     std::vector<ContactGeometry> candidate_geometry_;  // one per candidate pair
+    // Per candidate pair, the direction that proved it separated at its last narrow phase (zero
+    // where none did), carried across rebuilds by (i, j); see SimulationSettings.
+    std::vector<detail::SeparationHint> candidate_hint_, previous_hint_;
+    std::vector<CandidatePair> previous_candidates_;
+    StepTimings timings_;
     std::vector<PairContact> contacts_, previous_contacts_;
     std::vector<ContactGeometry> wall_geometry_;
     std::vector<ContactForce> wall_force_;

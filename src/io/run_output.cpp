@@ -122,6 +122,17 @@ std::string summary_json(const RunSummary& summary, const RunDescription& d,
     j["restitution_coefficient"] = d.restitution;
     j["restitution_coefficient_unclipped_equivalent"] = d.restitution_unclipped;
     j["crude_solid_fraction"] = crude_solid_fraction(s);
+    // Wall time by part of the step in this process (a resumed run counts from the resume).
+    const StepTimings& t = s.timings();
+    j["wall_time_by_part"] = {{"integration", t.integration},
+                              {"neighbor_search", t.neighbor_search},
+                              {"narrow_phase", t.narrow_phase},
+                              {"contact_merge", t.contact_merge},
+                              {"contact_law", t.contact_law},
+                              {"reduction", t.reduction}};
+    const double computations = static_cast<double>(std::max<std::int64_t>(1, t.force_computations));
+    j["mean_candidate_pairs"] = static_cast<double>(t.candidate_pairs) / computations;
+    j["mean_cached_separations"] = static_cast<double>(t.cached_separations) / computations;
     return j.dump(2) + "\n";
 }
 
