@@ -353,6 +353,15 @@ TEST(ConfigValidation, TimeStepThreadsAndRunLimits) {
     EXPECT_TRUE(override_problems({"run.time_step=1e-6", "run.threads=4"}).empty());
 }
 
+TEST(ConfigValidation, OverlapLimitIsAFractionOfTheParticle) {
+    for (const auto* value : {"0", "1.5", "-0.2"}) {
+        expect_one_problem(override_problems({std::string("run.overlap_limit=") + value}),
+                           {"run.overlap_limit = ", value, "(0, 1]", "smallest particle dimension"});
+    }
+    EXPECT_TRUE(override_problems({"run.overlap_limit=1"}).empty());
+    EXPECT_TRUE(override_problems({"run.overlap_limit=0.1"}).empty());
+}
+
 TEST(ConfigValidation, NonFiniteNumbersAreRefused) {
     expect_one_problem(problems_of("[box]\nheight = inf\n"),
                        {"case.toml:2:", "box.height = inf", "not a finite number"});

@@ -90,6 +90,39 @@ TEST(HertzTime, VelocityVerletAtTheRecommendedFractionIsAccurate) {
     EXPECT_NEAR(-v / v0, 1.0, 0.01);
 }
 
+TEST(HertzTime, MaxOverlapMatchesAFineIntegrationOfTheImpact) {
+    // Independent of the closed form: integrate m* x'' = -F_Hertz(x) with a fine step from
+    // speed v0 and record the deepest x.
+    const double m = 1e-3, effective_rad = 2.5e-3, effective_youngs = 1e7 / 1.82, v0 = 6.3;
+    const double dt = 1e-4 * hertz_contact_time(m, effective_rad, effective_youngs, v0);
+    double x = 0.0, v = v0, a = 0.0, deepest = 0.0;
+    for (int step = 0; step < 100000 && v > 0.0; ++step) {
+        v += 0.5 * dt * a;
+        x += dt * v;
+        a = -hertz_elastic_force(effective_youngs, effective_rad, x) / m;
+        v += 0.5 * dt * a;
+        deepest = std::fmax(deepest, x);
+    }
+    EXPECT_NEAR(hertz_max_overlap(m, effective_rad, effective_youngs, v0) / deepest, 1.0, 1e-4);
+}
+
+TEST(Estimate, PaperDropGoesDeep) {
+    // Table 2 at L/D = 1, a 2 m fall: the wall impact overlap is about a fifth of d_p, which is
+    // why run.overlap_limit defaults to 0.75 and not to 0.1.
+    const Cylinder shape = equal_volume_cylinder(0.01, 1.0);
+    const TimeStepEstimate estimate =
+        estimate_time_step(shape, paper_material(), std::sqrt(2.0 * 9.81 * 2.0) + 0.1);
+    EXPECT_GT(estimate.wall_impact_overlap / 0.01, 0.15);
+    EXPECT_LT(estimate.wall_impact_overlap / 0.01, 0.25);
+    // Against the wall m* and R* double: 2^(1/5) deeper than particle on particle.
+    const double mass = paper_material().density * volume(shape);
+    EXPECT_NEAR(estimate.wall_impact_overlap /
+                    hertz_max_overlap(0.5 * mass, 0.5 * shape.radius,
+                                      effective_youngs_modulus(paper_material()),
+                                      estimate.impact_velocity),
+                std::pow(2.0, 0.2), 1e-12);
+}
+
 TEST(Estimate, PaperThinDiskCase) {
     const Cylinder disk = equal_volume_cylinder(0.01, 0.15);
     const TimeStepEstimate estimate = estimate_time_step(disk, paper_material(), 2.0);

@@ -46,6 +46,19 @@ Vec3 random_unit_vector(std::mt19937_64& rng) {
     return {s * std::cos(phi), s * std::sin(phi), z};
 }
 
+// The deepest impact the run should expect, beside the step it chose: with the soft Table 2
+// material a fall from the top of the box goes deep, and run.overlap_limit must allow it.
+std::string impact_overlap_note(const TimeStepEstimate& e, const Cylinder& shape,
+                                double overlap_limit) {
+    const double smallest = std::min(2.0 * shape.radius, shape.length);
+    const double relative = e.wall_impact_overlap / smallest;
+    return format("; an undamped Hertz impact on the floor at %.3g m/s overlaps %.3e m = %.2f of "
+                  "the smallest particle dimension (run.overlap_limit = %.2f%s)",
+                  e.impact_velocity, e.wall_impact_overlap, relative, overlap_limit,
+                  relative > overlap_limit ? ": expect the run to stop; insert lower or raise it"
+                                           : "");
+}
+
 }  // namespace
 
 const char* stop_reason_name(StopReason reason) {
@@ -87,6 +100,7 @@ TimeStepChoice choose_time_step(const Config& config) {
             choice.time_step,
             rayleigh_binds ? "0.2 x Rayleigh time" : "0.1 x Hertz contact time", e.rayleigh_time,
             e.feature_size, e.hertz_contact_time, e.impact_velocity);
+        choice.reason += impact_overlap_note(e, shape, config.run.overlap_limit);
         return choice;
     }
     const TimeStepJudgement judgement = judge_time_step(config.run.time_step, e);
@@ -95,7 +109,8 @@ TimeStepChoice choose_time_step(const Config& config) {
     }
     choice.time_step = config.run.time_step;
     choice.warning = judgement.verdict == TimeStepVerdict::inaccurate;
-    choice.reason = std::string("run.time_step: ") + judgement.reason;
+    choice.reason = std::string("run.time_step: ") + judgement.reason +
+                    impact_overlap_note(e, shape, config.run.overlap_limit);
     return choice;
 }
 
@@ -110,6 +125,7 @@ SimulationSettings simulation_settings(const Config& config, const TimeStepChoic
     settings.max_steps = config.run.max_steps;
     settings.kinetic_energy_threshold = config.settling.kinetic_energy_threshold;
     settings.hold_time = config.settling.hold_time;
+    settings.max_relative_overlap = config.run.overlap_limit;
     settings.equivalent_diameter = config.particles.equivalent_diameter;
     return settings;
 }

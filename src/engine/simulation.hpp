@@ -95,7 +95,7 @@ struct SimulationSettings {
     // criterion on the instantaneous value; an avalanche, which lasts longer, still resets it.
     double settling_window_fraction = 0.2;
     double equivalent_diameter = 0.01;   // d_p, m: the settling scale m g d_p
-    double max_relative_overlap = 0.1;   // of the smallest particle dimension: beyond, stop
+    double max_relative_overlap = 0.75;  // of the smallest particle dimension: beyond, stop
     // Keep per candidate pair the direction that proved it separated, and test it first next
     // step (temporal coherence). It only short-cuts a proof of separation, so the results are the
     // same bits with it off; the switch is there for the test that shows it and for benchmarks.

@@ -32,6 +32,7 @@ constexpr NumericRange non_negative{0.0, infinity, false, false};
 constexpr NumericRange unbounded{};
 constexpr NumericRange aspect_ratio_range{0.05, 20.0, false, false};
 constexpr NumericRange poisson_range{-1.0, 0.5, true, true};
+constexpr NumericRange overlap_limit_range{0.0, 1.0, true, false};
 
 using C = Config;
 using P = ParticleConfig;
@@ -93,6 +94,13 @@ const std::array key_table{
     KeyDescriptor{"run.checkpoint_interval", "s",
                   "Simulated time between checkpoints for --resume; 0 = none", non_negative, "",
                   field<&C::run, &R::checkpoint_interval>()},
+    KeyDescriptor{"run.overlap_limit", "-",
+                  "Overlap, as a fraction of the smallest particle dimension, beyond which the run "
+                  "stops as a runaway. Impacts are deep with the soft Table 2 material: a 2 m drop "
+                  "(6.3 m/s) gives a Hertz overlap of about 0.2 d_p at L/D = 1 and up to half the "
+                  "thickness of a thin disk; the start-up line prints it",
+                  overlap_limit_range, "it is a fraction of the smallest particle dimension",
+                  field<&C::run, &R::overlap_limit>()},
 
     KeyDescriptor{"insertion.initial_speed", "m/s",
                   "Initial speeds are uniform in [0, initial_speed], random direction",

@@ -61,6 +61,7 @@ struct RunConfig {
     std::int64_t max_steps = 0;        // 0 = unlimited
     std::int64_t threads = 0;          // 0 = all cores
     double checkpoint_interval = 1.0;  // s of simulated time; 0 = no checkpoints
+    double overlap_limit = 0.75;       // of the smallest particle dimension: deeper stops the run
 
     bool operator==(const RunConfig&) const = default;
 };

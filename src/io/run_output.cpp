@@ -119,6 +119,7 @@ std::string summary_json(const RunSummary& summary, const RunDescription& d,
     j["rayleigh_time"] = d.time_step.estimate.rayleigh_time;
     j["hertz_contact_time"] = d.time_step.estimate.hertz_contact_time;
     j["impact_velocity"] = d.time_step.estimate.impact_velocity;
+    j["wall_impact_overlap"] = d.time_step.estimate.wall_impact_overlap;
     j["restitution_coefficient"] = d.restitution;
     j["restitution_coefficient_unclipped_equivalent"] = d.restitution_unclipped;
     j["crude_solid_fraction"] = crude_solid_fraction(s);

@@ -48,15 +48,23 @@ CYLPACK_HD double hertz_contact_time(double effective_m, double effective_rad,
                     0.2);
 }
 
+// Deepest overlap of an undamped Hertz impact at relative normal speed v (m/s), m:
+// delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5), from the energy balance
+// 0.5 m* v^2 = (8/15) E* sqrt(R*) delta^(5/2). Damping makes a real impact shallower.
+CYLPACK_HD double hertz_max_overlap(double effective_m, double effective_rad,
+                                    double effective_youngs, double impact_velocity) {
+    return std::pow(15.0 * effective_m * impact_velocity * impact_velocity /
+                        (16.0 * effective_youngs * std::sqrt(effective_rad)),
+                    0.4);
+}
+
 // Largest step for which a leapfrog / velocity-Verlet step of a Hertz contact stays stable at
-// the deepest point of an impact at speed v: 2 / omega_max = 2 sqrt(m* / k_n'(delta_max)), s,
-// with the Hertz maximum overlap delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) (energy
-// balance 0.5 m* v^2 = (8/15) E* sqrt(R*) delta^(5/2)). It equals 0.4962 x the Hertz contact time.
+// the deepest point of an impact at speed v: 2 / omega_max = 2 sqrt(m* / k_n'(delta_max)), s.
+// It equals 0.4962 x the Hertz contact time.
 CYLPACK_HD double hertz_stability_limit(double effective_m, double effective_rad,
                                         double effective_youngs, double impact_velocity) {
-    const double max_overlap = std::pow(15.0 * effective_m * impact_velocity * impact_velocity /
-                                            (16.0 * effective_youngs * std::sqrt(effective_rad)),
-                                        0.4);
+    const double max_overlap =
+        hertz_max_overlap(effective_m, effective_rad, effective_youngs, impact_velocity);
     return 2.0 * std::sqrt(effective_m /
                            hertz_normal_stiffness(effective_youngs, effective_rad, max_overlap));
 }
@@ -82,6 +90,7 @@ struct TimeStepEstimate {
     double hertz_stability_limit = 0.0;  // s
     double critical_time_step = 0.0;     // min(rayleigh_time, hertz_stability_limit), s
     double recommended_time_step = 0.0;  // min(0.2 rayleigh_time, 0.1 hertz_contact_time), s
+    double wall_impact_overlap = 0.0;    // undamped Hertz overlap against the wall at impact_velocity, m
 };
 
 // Estimates for a pair of the smallest particles (all particles of one shape: pass that shape)
@@ -103,6 +112,9 @@ CYLPACK_HD TimeStepEstimate estimate_time_step(Cylinder smallest, const Material
     estimate.hertz_stability_limit =
         hertz_stability_limit(effective_m, effective_rad, effective_youngs, impact_velocity);
     estimate.critical_time_step = std::min(estimate.rayleigh_time, estimate.hertz_stability_limit);
+    // Against the wall m* = m and R* = R: 2^(1/5) deeper than particle on particle.
+    estimate.wall_impact_overlap =
+        hertz_max_overlap(mass, smallest.radius, effective_youngs, impact_velocity);
     estimate.recommended_time_step = std::min(rayleigh_fraction * estimate.rayleigh_time,
                                               hertz_fraction * estimate.hertz_contact_time);
     return estimate;
