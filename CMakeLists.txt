@@ -33,8 +33,15 @@ target_link_libraries(cylpack_core PUBLIC OpenMP::OpenMP_CXX CLI11::CLI11 nlohma
                                           PkgConfig::TOMLPP PRIVATE cylpack_warnings)
 target_compile_definitions(cylpack_core PUBLIC CYLPACK_VERSION="${PROJECT_VERSION}")
 
+# `cylpack report` runs the Python scripts in tools/; this is the last place it looks for them.
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/cli/report_command.cpp APPEND PROPERTY
+             COMPILE_DEFINITIONS CYLPACK_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
+
 add_executable(cylpack ${PROJECT_SOURCE_DIR}/src/cli/main.cpp)
 target_link_libraries(cylpack PRIVATE cylpack_core cylpack_warnings)
+install(TARGETS cylpack RUNTIME DESTINATION bin)
+install(FILES ${PROJECT_SOURCE_DIR}/tools/report.py ${PROJECT_SOURCE_DIR}/tools/render_bed.py
+        DESTINATION share/cylpack/tools)
 
 if(CYLPACK_BUILD_TESTS)
   enable_testing()

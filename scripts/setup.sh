@@ -10,6 +10,8 @@ packages=(
   libgtest-dev          # unit tests
   libbenchmark-dev      # bench/
   libfcl-dev            # test-only reference for cylinder-cylinder collision yes/no
+  python3-matplotlib    # cylpack report: plots (PNG, SVG)
+  povray                # cylpack report: rendered pictures of the bed (real cylinders)
 )
 
 missing=()

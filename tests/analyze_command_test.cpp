@@ -342,4 +342,72 @@ TEST_F(AnalyzeCommand, BadHeaderIsNamed) {
         << run.err;
 }
 
+// The per-particle file, the |theta_z| histograms and the excluded-volume curves, against what
+// the lattice is by construction and against the Kihara form of the isotropic excluded volume.
+TEST_F(AnalyzeCommand, PerParticleFileAndCurvesHoldTheHandKnownValues) {
+    const CommandResult run = analyze();
+    ASSERT_EQ(run.status, 0) << run.err;
+    const Lattice& l = lattice_;
+    const nlohmann::json j = analysis();
+    // m g = rho (pi d_p^3 / 4) g with the default density 2500 kg/m^3 and g = 9.81 m/s^2.
+    EXPECT_NEAR(j["run"]["particle_weight_N"].get<double>(),
+                2500.0 * std::numbers::pi * 1e-6 / 4.0 * 9.81, 1e-15);
+
+    const cylpack::io::CsvTable particles =
+        cylpack::io::read_csv_file(dir_ / "particle_measures.csv");
+    std::vector<std::string> header = particles.header.fields;
+    ASSERT_EQ(header.size(), 16u);
+    EXPECT_EQ(header[9], "theta_z_deg");
+    EXPECT_EQ(header[14], "stack_0.1");
+    ASSERT_EQ(particles.rows.size(), static_cast<std::size_t>(l.count()));
+    for (int k = 0; k < layers; ++k) {
+        for (int cy = 0; cy < columns_per_side; ++cy) {
+            for (int cx = 0; cx < columns_per_side; ++cx) {
+                const int id = l.id(cx, cy, k);
+                const auto& f = particles.rows[static_cast<std::size_t>(id)].fields;
+                ASSERT_EQ(f[0], std::to_string(id));
+                EXPECT_NEAR(std::stod(f[3]), l.z(k), 1e-15);
+                EXPECT_DOUBLE_EQ(std::stod(f[6]), 1.0);  // axis along z: q = identity
+                EXPECT_DOUBLE_EQ(std::stod(f[9]), 90.0);
+                // 4 band neighbours in the layer, a face neighbour above and below.
+                EXPECT_EQ(f[10], std::to_string(4 + (k > 0) + (k + 1 < layers))) << id;
+                EXPECT_EQ(f[11], (k >= 3 && k <= 6) ? "1" : "0") << id;  // centre in the slab
+                EXPECT_EQ(f[12], k == 0 ? "1" : "0") << id;
+                // Stacks are the columns, numbered by their smallest member: the layer-0 disk.
+                for (std::size_t c = 13; c < 16; ++c)
+                    EXPECT_EQ(f[c], std::to_string(l.id(cx, cy, 0))) << id;
+            }
+        }
+    }
+
+    const auto abs_theta = cylpack::io::read_csv_file(dir_ / "abs_theta_z_hist.csv");
+    ASSERT_EQ(abs_theta.rows.size(), 18u);  // 5 degree bins on [0, 90]
+    EXPECT_EQ(abs_theta.rows.back().fields[2], "64");
+    EXPECT_EQ(abs_theta.rows.front().fields[2], "0");
+    const auto abs_bottom = cylpack::io::read_csv_file(dir_ / "abs_theta_z_hist_bottom.csv");
+    EXPECT_EQ(abs_bottom.rows.back().fields[2], "16");
+    EXPECT_DOUBLE_EQ(std::stod(abs_bottom.rows.back().fields[4]), 1.0 / 5.0);  // per degree
+
+    // Isotropic V_ex / V_p of a convex body, 2 + 2 A R_mean / V (Kihara): for a cylinder of
+    // D = 1, L = x (R_mean = x/4 + pi/8) that is 2x + 3 + pi + pi/(2x); for a sphere (the
+    // spheroid at L/D = 1) 8. Sphericity of the L = D cylinder: (2/3) 1.5^(2/3).
+    const auto curves = cylpack::io::read_csv_file(dir_ / "excluded_volume_curves.csv");
+    ASSERT_EQ(curves.rows.size(), 61u);
+    bool saw_one = false;
+    for (const auto& r : curves.rows) {
+        const double x = std::stod(r.fields[0]);
+        EXPECT_NEAR(std::stod(r.fields[2]),
+                    2 * x + 3 + std::numbers::pi + std::numbers::pi / (2 * x), 1e-9 * (1 + 1 / x));
+        EXPECT_EQ(r.fields[5].empty(), x < 1.0) << x;
+        if (std::abs(x - 1.0) < 1e-12) {
+            saw_one = true;
+            EXPECT_NEAR(std::stod(r.fields[1]), 8.0, 1e-9);
+            EXPECT_NEAR(std::stod(r.fields[6]), 2.0 / 3.0 * std::cbrt(1.5 * 1.5), 1e-12);
+        }
+    }
+    EXPECT_TRUE(saw_one);
+    EXPECT_NEAR(std::stod(curves.rows.front().fields[0]), 0.1, 1e-15);
+    EXPECT_NEAR(std::stod(curves.rows.back().fields[0]), 10.0, 1e-12);
+}
+
 }  // namespace

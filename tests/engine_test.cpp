@@ -294,9 +294,21 @@ TEST(EngineSetup, UnstableUserTimeStepIsRefusedWithNumbers) {
     EXPECT_EQ(choose_time_step(config).time_step, 5e-5);
 }
 
+TEST(EngineSafety, OverlapWithinTheDefaultLimitDoesNotStopTheRun) {
+    // The same 20 % overlap is an impact the Table 2 material makes (run.overlap_limit = 0.75).
+    SimulationSettings settings = table2_settings();
+    settings.gravity = {};
+    Simulation simulation(settings);
+    const Cylinder shape = table2_shape();
+    simulation.add_particle(shape, {{0.1, 0.1, 0.5}, Quat{}});
+    simulation.add_particle(shape, {{0.1, 0.1, 0.5 + 0.8 * shape.length}, Quat{}});
+    EXPECT_NO_THROW(simulation.step());
+}
+
 TEST(EngineSafety, ExcessiveOverlapStopsTheRunNamingTheParticles) {
     SimulationSettings settings = table2_settings();
     settings.gravity = {};
+    settings.max_relative_overlap = 0.1;
     Simulation simulation(settings);
     const Cylinder shape = table2_shape();
     simulation.add_particle(shape, {{0.1, 0.1, 0.5}, Quat{}});

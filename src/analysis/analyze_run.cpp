@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <sstream>
 
 #include "analysis/excluded_volume.hpp"
@@ -93,6 +94,17 @@ std::string theta_csv(const OrientationStatistics& o) {
     return csv_text({"theta_deg_low", "theta_deg_high", "count", "fraction"}, rows);
 }
 
+std::string abs_theta_csv(const OrientationStatistics& o) {
+    const AngleHistogram& h = o.absolute_angle_to_horizontal;
+    std::vector<std::vector<std::string>> rows;
+    for (std::size_t k = 0; k < h.count.size(); ++k) {
+        rows.push_back({num(h.bin_low[k]), num(h.bin_high[k]), num(h.count[k]), num(h.fraction[k]),
+                        num(h.density[k])});
+    }
+    return csv_text(
+        {"abs_theta_deg_low", "abs_theta_deg_high", "count", "fraction", "density_per_deg"}, rows);
+}
+
 std::string force_pdf_csv(const ForceHistogram& h) {
     std::vector<std::vector<std::string>> rows;
     for (std::size_t k = 0; k < h.count.size(); ++k) {
@@ -105,6 +117,12 @@ std::string force_pdf_csv(const ForceHistogram& h) {
 }
 
 }  // namespace
+
+std::vector<double> excluded_volume_curve_aspect_ratios() {
+    std::vector<double> ratios;
+    for (int k = 0; k <= 60; ++k) ratios.push_back(std::pow(10.0, -1.0 + k / 30.0));
+    return ratios;
+}
 
 RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) {
     const auto start = std::chrono::steady_clock::now();
@@ -192,6 +210,13 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) 
 
     a.stacks = paper_stack_statistics(positions, axes, radii, lengths, a.widths);
 
+    a.coordination_by_particle = contact_partner_counts(run.contacts, positions.size());
+    a.in_slab.assign(positions.size(), 0);
+    for (int k : slab_members) a.in_slab[static_cast<std::size_t>(k)] = 1;
+    a.in_bottom_layer.assign(positions.size(), 0);
+    for (int k : bottom) a.in_bottom_layer[static_cast<std::size_t>(k)] = 1;
+    a.particle_weight = config.particles.density * volume(shape) * standard_gravity;
+
     ForceOptions slab_forces;
     slab_forces.restrict_to_slab = true;
     slab_forces.slab = a.slab;
@@ -200,6 +225,10 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) 
     bed_forces.profile_bin_height = options.force_profile_bin_over_dp * d_p;
     a.forces_bed = force_statistics(run.contacts, bed_forces);
 
+    a.positions = std::move(positions);
+    a.axes = axes;
+    a.radii = std::move(radii);
+    a.lengths = std::move(lengths);
     a.analysis_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return a;
@@ -222,7 +251,9 @@ nlohmann::ordered_json analysis_json(const RunAnalysis& a) {
                 {"diameter_m", a.diameter},
                 {"length_m", a.length},
                 {"box_width_x_m", a.widths.x},
-                {"box_width_y_m", a.widths.y}};
+                {"box_width_y_m", a.widths.y},
+                {"particle_weight_N", a.particle_weight},
+                {"gravity_m_s2", standard_gravity}};
     j["packing"] = {{"packing_density", a.packing.packing_density},
                     {"porosity", a.packing.porosity},
                     {"slab_bottom_m", a.packing.slab_bottom},
@@ -317,6 +348,8 @@ std::vector<CurveFile> analysis_csv_files(const RunAnalysis& a) {
     files.push_back({"rdf_local.csv", rdf_csv(a.rdf_local)});
     files.push_back({"theta_z_hist.csv", theta_csv(a.orientation_slab)});
     files.push_back({"theta_z_hist_bottom.csv", theta_csv(a.orientation_bottom_layer)});
+    files.push_back({"abs_theta_z_hist.csv", abs_theta_csv(a.orientation_slab)});
+    files.push_back({"abs_theta_z_hist_bottom.csv", abs_theta_csv(a.orientation_bottom_layer)});
     {
         std::vector<std::vector<std::string>> rows;
         const CoordinationStatistics& cn = a.coordination;
@@ -366,6 +399,50 @@ std::vector<CurveFile> analysis_csv_files(const RunAnalysis& a) {
         files.push_back({"force_profile.csv", csv_text({"z_low_m", "z_high_m", "z_centre_m",
                                                         "contact_count", "mean_force_N"},
                                                        rows)});
+    }
+    {
+        // The formulas' V_ex / V_p against L/D (Fig. 5); 7c twice, as the L/D of the cylinder
+        // part and as the total length (defined from L/D = 1).
+        std::vector<std::vector<std::string>> rows;
+        for (double x : excluded_volume_curve_aspect_ratios()) {
+            const Cylinder c = equal_volume_cylinder(1.0, x);
+            rows.push_back({num(x), num(spheroid_excluded_volume_ratio(x)),
+                            num(cylinder_excluded_volume_ratio(x)),
+                            num(cylinder_excluded_volume_ratio_as_printed(x)),
+                            num(spherocylinder_excluded_volume_ratio(x)),
+                            x >= 1.0 ? num(spherocylinder_excluded_volume_ratio(x - 1.0)) : "",
+                            num(sphericity(c))});
+        }
+        files.push_back({"excluded_volume_curves.csv",
+                         csv_text({"aspect_ratio", "spheroid_7a", "cylinder_7b_corrected",
+                                   "cylinder_7b_as_printed", "spherocylinder_7c_cylinder_part",
+                                   "spherocylinder_7c_total_length", "sphericity"},
+                                  rows)});
+    }
+    {
+        // One row per particle id: what the pictures colour by, and CN over all contacts.
+        std::vector<std::string> header{"id", "x_m",     "y_m",         "z_m", "ax",
+                                        "ay", "az",      "R_m",         "L_m", "theta_z_deg",
+                                        "cn", "in_slab", "bottom_layer"};
+        for (const StackStatistics& st : a.stacks)
+            header.push_back("stack_" + num(st.critical_radial_fraction));
+        std::vector<std::vector<std::string>> rows;
+        for (std::size_t k = 0; k < a.positions.size(); ++k) {
+            const Vec3& x = a.positions[k];
+            const Vec3& axis = a.axes[k];
+            const double theta =
+                std::asin(std::clamp(axis.z, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+            std::vector<std::string> row{std::to_string(k)};
+            for (double value :
+                 {x.x, x.y, x.z, axis.x, axis.y, axis.z, a.radii[k], a.lengths[k], theta})
+                row.push_back(num(value));
+            for (int value :
+                 {a.coordination_by_particle[k], int{a.in_slab[k]}, int{a.in_bottom_layer[k]}})
+                row.push_back(num(value));
+            for (const StackStatistics& st : a.stacks) row.push_back(num(st.stack_of[k]));
+            rows.push_back(std::move(row));
+        }
+        files.push_back({"particle_measures.csv", csv_text(header, rows)});
     }
     return files;
 }

@@ -22,6 +22,8 @@ each atomically (temporary file and rename):
   rdf.csv, rdf_local.csv    r_over_min_dl,g,pairs             (bin 0.02 d_p; local: finer, narrowed)
   theta_z_hist.csv          theta_deg_low,theta_deg_high,count,fraction   (slab; signed theta_z)
   theta_z_hist_bottom.csv   the same for the bottom layer
+  abs_theta_z_hist.csv, abs_theta_z_hist_bottom.csv
+                            abs_theta_deg_low,abs_theta_deg_high,count,fraction,density_per_deg
   coordination_hist.csv     cn,count,fraction                 (slab particles)
   scenario_fractions.csv    scenario,count,fraction,part_of   (contact points in the slab)
   stack_sizes.csv           delta_cr_over_r,size,count        (delta_cr = 0.05, 0.1, 0.15 R)
@@ -29,6 +31,9 @@ each atomically (temporary file and rename):
                             f_over_mean_low,f_over_mean_high,f_over_mean_centre,count,fraction,
                             probability_density               (slab, inter-particle contacts)
   force_profile.csv         z_low_m,z_high_m,z_centre_m,contact_count,mean_force_N  (whole bed)
+  excluded_volume_curves.csv  aspect_ratio and V_ex/V_p of eqs. 7a-c, sphericity (L/D 0.1..10)
+  particle_measures.csv     id,x_m,y_m,z_m,ax,ay,az,R_m,L_m,theta_z_deg,cn,in_slab,bottom_layer,
+                            stack_0.05,stack_0.1,stack_0.15   (stack index or -1; for pictures)
 The slab runs from 2 d_p to H_max - 2 d_p (H_max: top of the highest particle minus d_p) unless
 --slab-bottom/--slab-top say otherwise. Errors (missing files, bad headers, malformed numbers,
 unknown scenario labels, ids out of range) name file, line and column; the exit status is 2.

@@ -2,6 +2,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
 
 namespace cylpack::cli {
 
@@ -11,5 +15,29 @@ void add_config_command(CLI::App& app, int& exit_code);
 void add_pour_command(CLI::App& app, int& exit_code);
 void add_exclvol_command(CLI::App& app, int& exit_code);
 void add_analyze_command(CLI::App& app, int& exit_code);
+void add_report_command(CLI::App& app, int& exit_code);
+
+// For `cylpack pour` (src/cli/report_command.cpp): the analysis of a run directory when
+// analysis.json is missing or older than the run's files (or always, with force). status 0:
+// current or written; 2: the run cannot be read; 3: it cannot be analysed (a bed too low for
+// the default slab), reason says why.
+struct AnalysisOutcome {
+    int status = 0;
+    std::string reason;
+};
+AnalysisOutcome ensure_analysis(const std::filesystem::path& run, bool force, std::ostream& out,
+                                std::ostream& err);
+
+// The analysis as needed, then tools/report.py into run/report/. Returns the exit status of
+// `cylpack report`: 0 written (a missing matplotlib, povray or analysis only warns), 1 the
+// report script failed or cannot be found, 2 the run cannot be read.
+struct ReportSettings {
+    bool render = true;              // false: POV-Ray scenes without renders
+    bool analyse = true;             // false: report on what analysis files there are
+    bool reanalyze = false;          // run the analysis even when analysis.json is current
+    std::vector<std::string> notes;  // lines for the top of index.html
+};
+int make_report(const std::filesystem::path& run, const ReportSettings& settings, std::ostream& out,
+                std::ostream& err);
 
 }  // namespace cylpack::cli

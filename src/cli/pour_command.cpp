@@ -30,7 +30,49 @@ struct PourOptions {
     std::optional<std::int64_t> threads;
     std::optional<std::int64_t> seed;
     std::string resume;  // run directory to continue from its checkpoint.bin
+    bool no_report = false;
+    bool no_analysis = false;
 };
+
+// Each line of text into the run log.
+void log_lines(io::RunLog& log, const std::string& text) {
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) log.line(line);
+}
+
+// The analysis and report at the end of a run (output.analysis, output.report, --no-report,
+// --no-analysis). The run's files are written before this, and what goes wrong here is a
+// warning in the log: it never changes the pour's exit status.
+void analyse_and_report(const std::filesystem::path& directory, const Config& config,
+                        const PourOptions& options, io::RunLog& log) {
+    const bool report = config.output.report && !options.no_report && !options.no_analysis;
+    const bool analysis = (config.output.analysis || report) && !options.no_analysis;
+    if (!analysis) return;
+    try {
+        std::ostringstream out, err;
+        const AnalysisOutcome outcome = ensure_analysis(directory, true, out, err);
+        log_lines(log, out.str() + err.str());
+        if (outcome.status != 0) log.line("warning: no analysis: " + outcome.reason);
+        if (!report) return;
+        log.line("report: into " + (directory / "report").string() + " (--no-report skips it)");
+        ReportSettings settings;
+        settings.analyse = false;
+        if (outcome.status != 0)
+            settings.notes.push_back("The analysis could not be made: " + outcome.reason);
+        std::ostringstream report_out, report_err;
+        const int status = make_report(directory, settings, report_out, report_err);
+        log_lines(log, report_out.str() + report_err.str());
+        if (status == 0)
+            log.line("report: " + (directory / "report" / "index.html").string());
+        else
+            log.line("warning: the report failed (status " + std::to_string(status) +
+                     "); the run's files are complete, run `cylpack report " + directory.string() +
+                     "` again");
+    } catch (const std::exception& e) {
+        log.line(std::string("warning: the analysis or report failed: ") + e.what() +
+                 "; the run's files are complete");
+    }
+}
 
 // The keys --set may change on --resume: they limit or pace the run but do not enter the
 // physics, so the continued run still reaches the bits of an uninterrupted one (threads: the
@@ -348,8 +390,8 @@ int run_pour(const PourOptions& options) {
         }
         if (status == 0 && checkpoint_every > 0) write_checkpoint(simulation, checkpoint_path);
         if (series && status == 0 && simulation.step_count() % frame_every != 0) write_frame(simulation);
-        // TODO(lead): surface mesh (output.surface_mesh), contact frames, analysis and report at
-        // the end (output.analysis, output.report) are not hooked up here yet.
+        // TODO(lead): surface mesh (output.surface_mesh) and contact frames are not hooked up
+        // here yet.
 
         io::write_file_atomic(directory / "packing.csv", io::packing_csv(simulation));
         io::write_file_atomic(directory / "contacts.csv", io::contacts_csv(simulation));
@@ -365,6 +407,7 @@ int run_pour(const PourOptions& options) {
                             summary.max_overlap,
                             summary.max_overlap / config.particles.equivalent_diameter,
                             io::crude_solid_fraction(simulation)));
+            analyse_and_report(directory, config, options, log);
         }
         return status;
     } catch (const std::exception& e) {
@@ -393,6 +436,11 @@ void add_pour_command(CLI::App& app, int& exit_code) {
                      "same bits as an uninterrupted run; --set may change only run.max_time, "
                      "run.max_steps, run.threads and run.checkpoint_interval")
         ->type_name("DIR");
+    command->add_flag("--no-report", options->no_report,
+                      "Do not make the report at the end (output.report); the analysis still "
+                      "runs when output.analysis is on");
+    command->add_flag("--no-analysis", options->no_analysis,
+                      "Neither analyse nor report at the end (output.analysis, output.report)");
     command->callback([options, &exit_code] { exit_code = run_pour(*options); });
 }
 
