@@ -32,6 +32,8 @@ target_include_directories(cylpack_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cylpack_core PUBLIC OpenMP::OpenMP_CXX CLI11::CLI11 nlohmann_json::nlohmann_json
                                           PkgConfig::TOMLPP PRIVATE cylpack_warnings)
 target_compile_definitions(cylpack_core PUBLIC CYLPACK_VERSION="${PROJECT_VERSION}")
+# Where `cylpack sweep` finds tools/sweep_report.py when run from a build tree.
+target_compile_definitions(cylpack_core PRIVATE CYLPACK_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 
 add_executable(cylpack ${PROJECT_SOURCE_DIR}/src/cli/main.cpp)
 target_link_libraries(cylpack PRIVATE cylpack_core cylpack_warnings)

@@ -11,5 +11,6 @@ void add_config_command(CLI::App& app, int& exit_code);
 void add_pour_command(CLI::App& app, int& exit_code);
 void add_exclvol_command(CLI::App& app, int& exit_code);
 void add_analyze_command(CLI::App& app, int& exit_code);
+void add_sweep_command(CLI::App& app, int& exit_code);
 
 }  // namespace cylpack::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     cylpack::cli::add_pour_command(app, exit_code);
     cylpack::cli::add_exclvol_command(app, exit_code);
     cylpack::cli::add_analyze_command(app, exit_code);
+    cylpack::cli::add_sweep_command(app, exit_code);
     CLI11_PARSE(app, argc, argv);
     return exit_code;
 }

@@ -1,0 +1,299 @@
+#!/usr/bin/env python3
+"""Peer comparison: the same pour in cylpack and in LIGGGHTS 3.8 (Debian `liggghts`), side by side.
+
+    python3 bench/liggghts/compare.py [--count 1000] [--time 1.5] [--threads 1] [--out DIR]
+                                      [--cylpack build/cylpack] [--only cylpack,spheres,ms2,ms4]
+
+Runs, on this machine and core count:
+  cylpack   cylpack pour, L/D = 1 cylinders (exact shape)
+  spheres   LIGGGHTS, spheres of the same volume (d = d_p), the control
+  ms2, ms4  LIGGGHTS `fix multisphere`, the cylinder as glued spheres at two resolutions
+            (2 and 4 layers along the axis; see glued_cylinder)
+and prints wall time, particle-steps per second and a packing density measured the same way for
+all (centre counting in the slab 2 d_p .. H_top - 2 d_p), each also as a ratio to cylpack.
+Every input is written into DIR (default bench/liggghts/out) and kept. See README.md for the
+conversions (restitution vs damping ratio, rolling friction, time step, insertion).
+"""
+
+import argparse
+import math
+import os
+import random
+import shutil
+import subprocess
+import sys
+import time
+
+# Table 2 of the paper, and cylpack's defaults (src/io/config.hpp).
+DP = 0.010            # m, volume-equivalent diameter; L/D = 1 -> D = L = d_p
+DENSITY = 2500.0      # kg/m^3
+YOUNG = 1.0e7         # Pa
+POISSON = 0.30
+SLIDING = 0.3
+ROLLING = 0.002
+MU_N = 0.3            # damping ratio (ours)
+# Restitution coefficient to give LIGGGHTS so that its dashpot equals ours: the Antypov & Elliott
+# closed form for the unclipped force, e = exp(-pi b / sqrt(1 - b^2)), b = sqrt(6/5) mu_n
+# (src/model/hertz_mindlin.hpp, restitution_coefficient_unclipped). With mu_t = mu_n the same e
+# also matches the tangential dashpot (LIGGGHTS uses the same beta for both).
+B = math.sqrt(6.0 / 5.0) * MU_N
+RESTITUTION_LIGGGHTS = math.exp(-math.pi * B / math.sqrt(1.0 - B * B))   # 0.3352
+RESTITUTION_OURS_CLIPPED = 0.4231   # what our clipped force gives head-on (cylpack pour prints it)
+GRAVITY = 9.81
+
+
+def next_prime(n):
+    """LIGGGHTS insertion seeds must be primes above 10000."""
+    n = max(n, 10007)
+    while any(n % k == 0 for k in range(2, int(math.isqrt(n)) + 1)):
+        n += 1
+    return n
+
+
+def rayleigh_time(radius):
+    shear = YOUNG / (2.0 * (1.0 + POISSON))
+    return math.pi * radius * math.sqrt(DENSITY / shear) / (0.1631 * POISSON + 0.8766)
+
+
+def glued_cylinder(layers):
+    """Spheres approximating a D = L = d_p cylinder: `layers` layers of radius r = L / (2 layers)
+    along the axis, each a ring of spheres centred at R - r from the axis (touching the band)
+    plus a central sphere when the ring leaves a hole. Returns [(x, y, z, r)] in the body frame."""
+    radius, length = DP / 2.0, DP
+    r = length / (2.0 * layers)
+    ring = radius - r
+    count = max(3, math.ceil(math.pi * ring / (0.8 * r))) if ring > 1e-12 else 0
+    spheres = []
+    for k in range(layers):
+        z = -length / 2.0 + r + 2.0 * r * k
+        for m in range(count):
+            a = 2.0 * math.pi * m / count
+            spheres.append((ring * math.cos(a), ring * math.sin(a), z, r))
+        if ring > r:
+            spheres.append((0.0, 0.0, z, r))
+    return spheres
+
+
+def union_volume(spheres, samples=400000, seed=1):
+    """Monte Carlo volume of the union of the spheres (m^3)."""
+    rng = random.Random(seed)
+    lo = [min(s[i] - s[3] for s in spheres) for i in range(3)]
+    hi = [max(s[i] + s[3] for s in spheres) for i in range(3)]
+    box = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2])
+    inside = 0
+    for _ in range(samples):
+        p = [lo[i] + rng.random() * (hi[i] - lo[i]) for i in range(3)]
+        for x, y, z, r in spheres:
+            if (p[0] - x) ** 2 + (p[1] - y) ** 2 + (p[2] - z) ** 2 <= r * r:
+                inside += 1
+                break
+    return box * inside / samples
+
+
+def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_radius,
+                   density, seed):
+    """A LIGGGHTS script for the pour: periodic x/y, frictional floor of the same material."""
+    dt = 0.2 * rayleigh_time(sphere_radius)
+    steps = int(round(sim_time / dt))
+    lines = [
+        "# cylpack peer comparison: %s, written by bench/liggghts/compare.py" % kind,
+        "atom_style granular",
+        "atom_modify map array",
+        "boundary p p f",
+        "newton off",
+        "communicate single vel yes",
+        "units si",
+        "region domain block 0 %.9g 0 %.9g 0 %.9g units box" % (width, width, height + DP),
+        "create_box 1 domain",
+        "neighbor %.9g bin" % (0.2 * DP),
+        "neigh_modify delay 0",
+        "fix m1 all property/global youngsModulus peratomtype %.9g" % YOUNG,
+        "fix m2 all property/global poissonsRatio peratomtype %.9g" % POISSON,
+        "fix m3 all property/global coefficientRestitution peratomtypepair 1 %.9g"
+        % RESTITUTION_LIGGGHTS,
+        "fix m4 all property/global coefficientFriction peratomtypepair 1 %.9g" % SLIDING,
+        # cdt: M_r = mu_r F_n r_eff (omega_rel direction): the paper's eq. 5 with r = the sphere
+        # radius instead of the distance to the contact point.
+        "fix m5 all property/global coefficientRollingFriction peratomtypepair 1 %.9g" % ROLLING,
+        "pair_style gran model hertz tangential history rolling_friction cdt",
+        "pair_coeff * *",
+        "timestep %.9g" % dt,
+        "fix gravi all gravity %.9g vector 0.0 0.0 -1.0" % GRAVITY,
+        "fix floor all wall/gran model hertz tangential history rolling_friction cdt "
+        "primitive type 1 zplane 0.0",
+        "region fill block 0 %.9g 0 %.9g %.9g %.9g units box" % (width, width, DP, height),
+    ]
+    if kind == "spheres":
+        lines += [
+            "fix pts all particletemplate/sphere 15485863 atom_type 1 density constant %.9g "
+            "radius constant %.9g" % (density, sphere_radius),
+            "fix pdd all particledistribution/discrete 32452843 1 pts 1.0",
+            "fix ins all insert/pack seed %d distributiontemplate pdd vel constant 0. 0. -0.05 "
+            "insert_every once overlapcheck yes all_in yes particles_in_region %d region fill"
+            % (seed, count),
+            "fix integr all nve/sphere",
+        ]
+    else:
+        nspheres = sum(1 for _ in open(template_file))
+        lines += [
+            "fix pts all particletemplate/multisphere 15485863 atom_type 1 density constant %.9g "
+            "nspheres %d ntry 1000000 spheres file %s scale 1.0 type 1"
+            % (density, nspheres, os.path.basename(template_file)),
+            "fix pdd all particledistribution/discrete 32452843 1 pts 1.0",
+            "fix ins all insert/pack seed %d distributiontemplate pdd vel constant 0. 0. -0.05 "
+            "orientation random insert_every once overlapcheck yes all_in yes "
+            "particles_in_region %d region fill" % (seed, count),
+            "fix ms all multisphere",
+        ]
+    lines += [
+        "compute ke all ke",
+        "thermo_style custom step atoms c_ke",
+        "thermo %d" % max(1, steps // 20),
+        "thermo_modify lost ignore norm no",
+        "run 1",
+        "dump final all custom %d final_*.dump id x y z radius" % steps,
+        "run %d upto" % steps,
+    ]
+    return "\n".join(lines) + "\n", dt, steps
+
+
+def centre_density(points, width, per_body, body_volume):
+    """(count of centres in the slab 2 d_p .. top - 2 d_p) / per_body * V_p / (A * h)."""
+    if not points:
+        return math.nan
+    top = max(z for z in points)
+    lo, hi = 2.0 * DP, top - 2.0 * DP
+    if hi <= lo:
+        return math.nan
+    n = sum(1 for z in points if lo <= z < hi) / per_body
+    return n * body_volume / (width * width * (hi - lo))
+
+
+def read_dump_z(path):
+    zs, reading, columns = [], False, []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("ITEM: ATOMS"):
+                columns = line.split()[2:]
+                reading = True
+                continue
+            if line.startswith("ITEM:"):
+                reading = False
+                continue
+            if reading:
+                zs.append(float(line.split()[columns.index("z")]))
+    return zs
+
+
+def run_timed(command, cwd, log):
+    start = time.monotonic()
+    with open(log, "w") as out:
+        status = subprocess.call(command, cwd=cwd, stdout=out, stderr=subprocess.STDOUT)
+    return status, time.monotonic() - start
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--count", type=int, default=1000)
+    parser.add_argument("--time", type=float, default=1.5, help="simulated time, s")
+    parser.add_argument("--height", type=float, default=None,
+                        help="fill height, m (default: the paper's 2 m scaled by N / 10000)")
+    parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "out"))
+    parser.add_argument("--cylpack", default="build/cylpack")
+    parser.add_argument("--only", default="cylpack,spheres,ms2,ms4")
+    args = parser.parse_args()
+    wanted = args.only.split(",")
+
+    # The paper's bed (0.2 x 0.2 m for 10,000) at the same areal number density.
+    width = 0.2 * math.sqrt(args.count / 10000.0)
+    width = max(width, 4.0 * DP)
+    height = args.height or max(0.3, 2.0 * args.count / 10000.0)
+    volume = math.pi * DP ** 3 / 4.0
+    os.makedirs(args.out, exist_ok=True)
+    results = []
+
+    if "cylpack" in wanted:
+        d = os.path.join(args.out, "cylpack")
+        shutil.rmtree(d, ignore_errors=True)
+        cmd = [os.path.abspath(args.cylpack), "pour", "--out", d, "--threads", str(args.threads),
+               "--seed", str(args.seed),
+               "--set", "particles.count=%d" % args.count, "--set", "box.width_x=%.9g" % width,
+               "--set", "box.width_y=%.9g" % width, "--set", "box.height=%.9g" % height,
+               "--set", "run.max_time=%.9g" % args.time, "--set", "output.vtk_frames=false",
+               # Run the whole simulated time, as LIGGGHTS does, for equal work.
+               "--set", "settling.kinetic_energy_threshold=1e-30"]
+        status, wall = run_timed(cmd, ".", os.path.join(args.out, "cylpack.log"))
+        if status == 0:
+            import json
+            with open(os.path.join(d, "summary.json")) as f:
+                s = json.load(f)
+            zs = []
+            with open(os.path.join(d, "packing.csv")) as f:
+                header = f.readline().strip().split(",")
+                for line in f:
+                    zs.append(float(line.split(",")[header.index("z")]))
+            results.append(("cylpack (exact cylinders)", wall, s["steps"], len(zs),
+                            centre_density(zs, width, 1, volume)))
+        else:
+            print("cylpack failed, see", os.path.join(args.out, "cylpack.log"))
+
+    runs = []
+    if "spheres" in wanted:
+        runs.append(("spheres", "LIGGGHTS spheres (same volume)", None, DP / 2.0, 1))
+    for layers, key in ((2, "ms2"), (4, "ms4")):
+        if key in wanted:
+            runs.append((key, "LIGGGHTS multisphere, %d layers" % layers, layers, None, None))
+    for key, label, layers, sphere_radius, per_body in runs:
+        d = os.path.join(args.out, key)
+        shutil.rmtree(d, ignore_errors=True)
+        os.makedirs(d)
+        template, density = None, DENSITY
+        if layers:
+            spheres = glued_cylinder(layers)
+            template = os.path.join(d, "cylinder_%d.txt" % layers)
+            with open(template, "w") as f:
+                for x, y, z, r in spheres:
+                    f.write("%.9g %.9g %.9g %.9g\n" % (x, y, z, r))
+            # Same mass as the cylinder: LIGGGHTS takes the clump's (Monte Carlo) union volume.
+            density = DENSITY * volume / union_volume(spheres)
+            sphere_radius, per_body = spheres[0][3], len(spheres)
+        text, dt, steps = liggghts_input("spheres" if not layers else "multisphere", args.count,
+                                         width, height, args.time, template, sphere_radius,
+                                         density, next_prime(10007 + args.seed))
+        with open(os.path.join(d, "in.pour"), "w") as f:
+            f.write(text)
+        env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
+        cmd = ["liggghts", "-in", "in.pour", "-log", "log.liggghts"]
+        if args.threads > 1 and shutil.which("mpirun"):
+            cmd = ["mpirun", "--allow-run-as-root", "-np", str(args.threads)] + cmd
+        start = time.monotonic()
+        status = subprocess.call(cmd, cwd=d, stdout=open(os.path.join(d, "stdout.txt"), "w"),
+                                 stderr=subprocess.STDOUT, env=env)
+        wall = time.monotonic() - start
+        dumps = sorted(f for f in os.listdir(d) if f.startswith("final_"))
+        if status != 0 or not dumps:
+            print(label, "failed, see", os.path.join(d, "stdout.txt"))
+            continue
+        zs = read_dump_z(os.path.join(d, dumps[-1]))
+        results.append((label, wall, steps, args.count,
+                        centre_density(zs, width, per_body, volume)))
+
+    print("N = %d, simulated %.3g s, box %.4g x %.4g m, fill height %.3g m, %d thread(s)"
+          % (args.count, args.time, width, width, height, args.threads))
+    print("%-34s %10s %10s %14s %9s   %s" % ("run", "wall s", "steps", "particle-st/s",
+                                               "density", "ratios to cylpack (wall, p-s/s, density)"))
+    base = results[0] if results and results[0][0].startswith("cylpack") else None
+    for label, wall, steps, n, density in results:
+        rate = n * steps / wall
+        ratio = ""
+        if base and base is not None:
+            base_rate = base[3] * base[2] / base[1]
+            ratio = "%.3g  %.3g  %.3g" % (wall / base[1], rate / base_rate, density / base[4])
+        print("%-34s %10.2f %10d %14.4g %9.4f   %s" % (label, wall, steps, rate, density, ratio))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,76 @@
+// What `cylpack sweep` finds in a case's run directory (done, to analyse, to resume, to start),
+// and the aggregation of the cases' analysis.json and summary.json into the sweep's tables.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/config.hpp"
+
+namespace cylpack::sweep {
+
+enum class CaseState {
+    fresh,    // nothing to keep: `pour BASE --out DIR`
+    resume,   // checkpoint.bin but no summary.json: `pour --resume DIR`
+    analyze,  // summary.json complete, analysis.json missing or incomplete: `analyze DIR`
+    done,     // summary.json and analysis.json complete: kept as it is
+    failed,   // summary.json says the run stopped on an error (a rerun would repeat it)
+};
+const char* case_state_name(CaseState state);  // "fresh", "resume", "analyze", "done", "failed"
+
+struct CaseInspection {
+    CaseState state = CaseState::fresh;
+    std::string settle_reason;  // from summary.json, when there is one
+    std::string detail;         // the error of a failed case
+    // Non-empty when the directory holds a run of another config: "key: there vs planned".
+    std::vector<std::string> config_differences;
+};
+
+// Reads directory/summary.json, analysis.json, checkpoint.bin and config.toml. A summary.json
+// or analysis.json that does not parse counts as absent (they are written atomically, so that
+// means a foreign or damaged file; the step that writes it runs again).
+CaseInspection inspect_case(const std::filesystem::path& directory, const Config& planned);
+
+// Every number of a JSON document as ("a.b.c", value), in document order: booleans as 0/1,
+// strings, nulls and arrays of numbers left out (the curves have their own CSV files); an array
+// of objects is walked with the element's "delta_cr_over_R" (stacks) or its index in the name:
+// "stacks.delta_cr_0.1R.stack_count". Keys under "units" and "run.directory" are skipped.
+std::vector<std::pair<std::string, double>> flatten_scalars(const nlohmann::ordered_json& json,
+                                                            const std::string& prefix = "");
+
+// One finished case's scalars.
+struct CaseScalars {
+    std::string name;
+    double aspect_ratio = 0.0;
+    int replica = 0;
+    std::int64_t seed = 0;
+    std::string settle_reason;
+    std::vector<std::pair<std::string, double>> values;  // analysis.json, then "pour.*" (summary)
+};
+
+// analysis.json and summary.json of a done case directory.
+CaseScalars read_case_scalars(const std::filesystem::path& directory, double aspect_ratio,
+                              int replica, std::int64_t seed);
+
+// Mean and sample standard deviation (n - 1; NaN for n < 2) of the finite values.
+struct Spread {
+    int n = 0;
+    double mean = 0.0;
+    double standard_deviation = 0.0;
+};
+Spread spread(const std::vector<double>& values);
+
+// sweep.csv: one row per aspect ratio (ascending), columns aspect_ratio, cases, settled, then
+// per quantity `<key>.mean`, `<key>.std`, `<key>.n` (quantities in first-seen order; an empty
+// field where no case has the quantity, or std with n < 2).
+std::string sweep_csv(const std::vector<CaseScalars>& cases);
+
+// sweep_cases.csv: one row per case, every quantity raw (columns name, aspect_ratio, replica,
+// seed, settle_reason, then the keys).
+std::string sweep_cases_csv(const std::vector<CaseScalars>& cases);
+
+}  // namespace cylpack::sweep
