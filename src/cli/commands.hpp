@@ -40,4 +40,6 @@ struct ReportSettings {
 int make_report(const std::filesystem::path& run, const ReportSettings& settings, std::ostream& out,
                 std::ostream& err);
 
+void add_sweep_command(CLI::App& app, int& exit_code);
+
 }  // namespace cylpack::cli
