@@ -2,6 +2,7 @@
 // contracted headers, and bad input is refused with a clear message.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -64,6 +65,45 @@ TEST(PourCommand, TinyRunWritesTheRunDirectory) {
     std::istringstream packing(read_file(directory / "packing.csv"));
     for (std::string line; std::getline(packing, line);) ++rows;
     EXPECT_EQ(rows, 31u);
+}
+
+// The contact network frames: as many lines as contacts.csv has rows, and every pair line no
+// longer than two bounding radii (a pair across the periodic boundary is drawn to the nearest
+// image of j, not across the box: the box is 3 cm wide, a contact 1.4 cm at most).
+TEST(PourCommand, ContactFramesAndTheSurfaceMeshAreWritten) {
+    const auto directory = fresh_directory("frames");
+    const auto log = directory.string() + ".out";
+    const int status = run("--set particles.count=20 --set box.width_x=0.03 --set box.width_y=0.03 "
+                           "--set box.height=0.12 --set run.max_time=0.25 "
+                           "--set output.frame_interval=0.25 --no-report --out " +
+                               directory.string(),
+                           log);
+    ASSERT_EQ(status, 0) << read_file(log);
+    EXPECT_TRUE(std::filesystem::exists(directory / "surfaces.vtp"));
+    const std::string pvd = read_file(directory / "contacts.pvd");
+    EXPECT_NE(pvd.find("frames/contacts_000001.vtp"), std::string::npos) << pvd;
+    const std::string frame = read_file(directory / "frames" / "contacts_000001.vtp");
+
+    std::size_t contacts = 0;
+    std::istringstream csv(read_file(directory / "contacts.csv"));
+    std::string line;
+    std::getline(csv, line);
+    while (std::getline(csv, line)) ++contacts;
+    ASSERT_GT(contacts, 10u);
+    EXPECT_NE(frame.find("NumberOfLines=\"" + std::to_string(contacts) + "\""), std::string::npos);
+
+    const std::size_t points = frame.find("Name=\"Points\"");
+    ASSERT_NE(points, std::string::npos);
+    std::istringstream numbers(frame.substr(frame.find('>', points) + 1));
+    const double bounding_radius = std::sqrt(0.005 * 0.005 + 0.005 * 0.005);  // R = L/2 = 5 mm
+    for (std::size_t k = 0; k < contacts; ++k) {
+        double a[3], b[3];
+        ASSERT_TRUE(numbers >> a[0] >> a[1] >> a[2] >> b[0] >> b[1] >> b[2]) << k;
+        const double length =
+            std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                      (a[2] - b[2]) * (a[2] - b[2]));
+        EXPECT_LE(length, 2.0 * bounding_radius) << "contact line " << k;
+    }
 }
 
 TEST(PourCommand, UnstableTimeStepIsRefused) {

@@ -303,16 +303,24 @@ int run_pour(const PourOptions& options) {
 
         // VTK frames every output.frame_interval of simulated time, in whole steps.
         const std::filesystem::path frames = directory / "frames";
-        std::optional<io::PvdSeries> series;
+        // Each frame is the particles (particles.pvd) and the contact network (contacts.pvd).
+        std::optional<io::PvdSeries> series, contact_series;
         std::int64_t frame_every = 0, frame_number = 0;
+        const auto frame_name = [](const char* what, std::int64_t number) {
+            return format("%s_%06lld.vtp", what, static_cast<long long>(number));
+        };
         const auto write_frame = [&](const Simulation& s) {
-            const std::string name = format("particles_%06lld.vtp", static_cast<long long>(frame_number++));
+            const std::string name = frame_name("particles", frame_number);
+            const std::string contacts = frame_name("contacts", frame_number++);
             io::write_particles_vtp(frames / name, frame_view(s), s.time());
+            io::write_contact_frame(frames / contacts, s, s.time());
             series->add(s.time(), "frames/" + name);
+            contact_series->add(s.time(), "frames/" + contacts);
         };
         if (config.output.vtk_frames && config.output.frame_interval > 0.0) {
             std::filesystem::create_directories(frames);
             series.emplace(directory / "particles.pvd");
+            contact_series.emplace(directory / "contacts.pvd");
             frame_every = std::max<std::int64_t>(
                 1, std::llround(config.output.frame_interval / description.time_step.time_step));
             if (resumed) {
@@ -320,12 +328,13 @@ int run_pour(const PourOptions& options) {
                 // numbering continues after them.
                 const std::int64_t written = simulation.step_count() / frame_every;
                 for (; frame_number <= written; ++frame_number) {
-                    const std::string name =
-                        format("particles_%06lld.vtp", static_cast<long long>(frame_number));
-                    if (std::filesystem::exists(frames / name))
-                        series->add(static_cast<double>(frame_number * frame_every) *
-                                        description.time_step.time_step,
-                                    "frames/" + name);
+                    const double time = static_cast<double>(frame_number * frame_every) *
+                                        description.time_step.time_step;
+                    const std::string name = frame_name("particles", frame_number);
+                    if (std::filesystem::exists(frames / name)) series->add(time, "frames/" + name);
+                    const std::string contacts = frame_name("contacts", frame_number);
+                    if (std::filesystem::exists(frames / contacts))
+                        contact_series->add(time, "frames/" + contacts);
                 }
             } else {
                 write_frame(simulation);
@@ -390,8 +399,10 @@ int run_pour(const PourOptions& options) {
         }
         if (status == 0 && checkpoint_every > 0) write_checkpoint(simulation, checkpoint_path);
         if (series && status == 0 && simulation.step_count() % frame_every != 0) write_frame(simulation);
-        // TODO(lead): surface mesh (output.surface_mesh) and contact frames are not hooked up
-        // here yet.
+        // The packing as ParaView draws it best: each cylinder a closed triangle surface.
+        if (config.output.surface_mesh)
+            io::write_particle_surfaces_vtp(directory / "surfaces.vtp", frame_view(simulation),
+                                            io::default_surface_segments, simulation.time());
 
         io::write_file_atomic(directory / "packing.csv", io::packing_csv(simulation));
         io::write_file_atomic(directory / "contacts.csv", io::contacts_csv(simulation));

@@ -274,7 +274,14 @@ void Simulation::compute_forces() {
         const double largest = count > 0 ? *std::max_element(bounding_radius_.begin(),
                                                              bounding_radius_.end())
                                          : 0.0;
-        skin_ = settings_.skin > 0.0 ? settings_.skin : default_skin_fraction * largest;
+        // The periodic grid needs each width >= 2 (2 r_max + skin); config validation only asks
+        // for two bounding diameters, so in a box that narrow the default skin shrinks to fit
+        // (down to 0: a rebuild every step, still exact).
+        const Vec3 size = box.size();
+        const double room = 0.5 * std::min(size.x, size.y) - 2.0 * largest;
+        skin_ = settings_.skin > 0.0
+                    ? settings_.skin
+                    : std::min(default_skin_fraction * largest, std::max(0.0, 0.999 * room));
     }
     using clock = std::chrono::steady_clock;
     auto mark = clock::now();

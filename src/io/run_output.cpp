@@ -4,10 +4,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <vector>
+
+#include "io/vtk_writer.hpp"
 
 namespace cylpack::io {
 namespace {
@@ -76,6 +80,45 @@ std::string contacts_csv(const Simulation& s) {
         row(s.wall_geometries()[p], s.wall_forces()[p]);
     }
     return out;
+}
+
+void write_contact_frame(const std::filesystem::path& path, const Simulation& s, double time) {
+    std::vector<std::int64_t> id_i, id_j;
+    std::vector<Vec3> start, end, tangential;
+    std::vector<double> normal_force, overlap;
+    std::vector<Scenario> scenario;
+    const auto add = [&](std::size_t i, std::int64_t j, Vec3 to, const ContactGeometry& g,
+                         const ContactForce& f) {
+        id_i.push_back(s.ids()[i]);
+        id_j.push_back(j);
+        start.push_back(s.positions()[i]);
+        end.push_back(to);
+        normal_force.push_back(f.normal_force);
+        tangential.push_back(f.tangential_force);
+        overlap.push_back(g.overlap);
+        scenario.push_back(g.scenario);
+    };
+    const Vec3 box = s.settings().box.size();
+    for (const PairContact& c : s.pair_contacts()) {
+        Vec3 d = s.positions()[c.j] - s.positions()[c.i];
+        d.x -= box.x * std::nearbyint(d.x / box.x);
+        d.y -= box.y * std::nearbyint(d.y / box.y);
+        add(c.i, s.ids()[c.j], s.positions()[c.i] + d, c.geometry, c.force);
+    }
+    for (std::size_t p = 0; p < s.size(); ++p) {
+        const ContactGeometry& g = s.wall_geometries()[p];
+        if (g.touching) add(p, wall_id, g.point, g, s.wall_forces()[p]);
+    }
+    ContactFrameView view;
+    view.id_i = id_i;
+    view.id_j = id_j;
+    view.start = start;
+    view.end = end;
+    view.normal_force = normal_force;
+    view.tangential_force = tangential;
+    view.overlap = overlap;
+    view.scenario = scenario;
+    write_contacts_vtp(path, view, time);
 }
 
 double crude_solid_fraction(const Simulation& s) {

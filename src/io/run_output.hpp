@@ -28,6 +28,12 @@ std::string packing_csv(const Simulation& simulation);
 // the tangential force on i (N).
 std::string contacts_csv(const Simulation& simulation);
 
+// The contact list of contacts_csv as a VTK line frame (vtk_writer.hpp): a pair contact from
+// the centre of i to the nearest periodic image of j's centre in x and y, a floor contact from
+// the centre to its contact point. time in s.
+void write_contact_frame(const std::filesystem::path& path, const Simulation& simulation,
+                         double time);
+
 // Solid fraction N V / (A H_bed), crude: H_bed is the top of the highest particle (centre
 // height plus its support extent along z), A the box floor area. The analysis issue computes
 // the paper's slab measure; this is only a sanity figure for the summary.
