@@ -48,6 +48,82 @@ void expect_vec_near(Vec3 actual, Vec3 expected, double tolerance, const char* w
     EXPECT_NEAR(actual.z, expected.z, tolerance) << what;
 }
 
+// Whether q lies in the posed cylinder (written out again, independent of the narrow phase).
+bool in_cylinder(const Cylinder& c, const Pose& pose, Vec3 q) {
+    const Vec3 a = normalized(axis(pose));
+    const Vec3 r = q - pose.position;
+    const double along = dot(r, a);
+    return std::fabs(along) <= 0.5 * c.length && norm_squared(r - along * a) <= c.radius * c.radius;
+}
+
+// Brute-force centroid of the contact section (the points of the plane through `level`
+// perpendicular to n that lie in both bodies), by point membership on a grid: a coarse pass over
+// the bodies' extents in the plane finds part of the section, passes over the box found so far
+// widened by half its size on each side find the rest (a coarse cell can miss the thin tips of a
+// sliver, and a box grown by a cell or two would keep them missed: that biased the reference by
+// up to 8 % of the section), and two fine ones (cells of at most 1/500 of the box) average the
+// cell centres inside both. It shares nothing with the narrow phase; its own error is about a
+// cell, 0.2-0.5 % of the section's size. size: the larger side of the section's bounding box.
+// False if fewer than 2,000 cells hit (a sliver thinner than a coarse cell).
+bool brute_force_section_centroid(const Cylinder& ci, const Pose& pi_, const Cylinder& cj,
+                                  const Pose& pj, Vec3 n, Vec3 level, Vec3& centroid,
+                                  double& size) {
+    Vec3 u, v;
+    orthonormal_basis(n, u, v);
+    const double reach = 0.5 * std::fmin(extent(ci, axis(pi_), u) + extent(ci, axis(pi_), v),
+                                          extent(cj, axis(pj), u) + extent(cj, axis(pj), v));
+    double lo_u = -reach, hi_u = reach;  // about `level`, which the caller puts in the section
+    double lo_v = lo_u, hi_v = hi_u;
+    double hits = 0.0;
+    for (int pass = 0; pass < 5; ++pass) {
+        const int cells = pass < 4 ? 400 : 500;
+        const double du = (hi_u - lo_u) / cells, dv = (hi_v - lo_v) / cells;
+        double min_u = HUGE_VAL, max_u = -HUGE_VAL, min_v = HUGE_VAL, max_v = -HUGE_VAL;
+        Vec3 sum{};
+        hits = 0.0;
+        for (int a = 0; a < cells; ++a) {
+            for (int b = 0; b < cells; ++b) {
+                const double x = lo_u + (a + 0.5) * du, y = lo_v + (b + 0.5) * dv;
+                const Vec3 q = level + x * u + y * v;
+                if (!in_cylinder(ci, pi_, q) || !in_cylinder(cj, pj, q)) continue;
+                sum += q;
+                hits += 1.0;
+                min_u = std::fmin(min_u, x);
+                max_u = std::fmax(max_u, x);
+                min_v = std::fmin(min_v, y);
+                max_v = std::fmax(max_v, y);
+            }
+        }
+        if (hits == 0.0) return false;
+        centroid = sum / hits;
+        size = std::fmax(max_u - min_u, max_v - min_v);
+        const double widen = pass < 2 ? 0.5 : 0.0;
+        lo_u = min_u - 1.5 * du - widen * (max_u - min_u);
+        hi_u = max_u + 1.5 * du + widen * (max_u - min_u);
+        lo_v = min_v - 1.5 * dv - widen * (max_v - min_v);
+        hi_v = max_v + 1.5 * dv + widen * (max_v - min_v);
+    }
+    return hits >= 2000.0;
+}
+
+// The contact point: on the mid-depth plane, inside both bodies, and at the brute-force centroid
+// of the contact section within `fraction` of its size.
+void expect_section_centroid(const ContactGeometry& g, const Cylinder& ci, const Pose& pi_,
+                             const Cylinder& cj, const Pose& pj, double fraction) {
+    const Vec3 n = g.normal;
+    const double level = dot(pi_.position, n) + extent(ci, axis(pi_), n) - 0.5 * g.overlap;
+    EXPECT_NEAR(dot(g.point, n), level, 1e-12 * (1.0 + std::fabs(level)));
+    const Vec3 inward = g.point;  // on the plane; rounding may leave it 1e-16 outside
+    EXPECT_TRUE(in_cylinder(Cylinder{ci.radius * (1 + 1e-9), ci.length * (1 + 1e-9)}, pi_, inward));
+    EXPECT_TRUE(in_cylinder(Cylinder{cj.radius * (1 + 1e-9), cj.length * (1 + 1e-9)}, pj, inward));
+    Vec3 reference;
+    double size = 0.0;
+    ASSERT_TRUE(brute_force_section_centroid(ci, pi_, cj, pj, n, g.point, reference, size));
+    EXPECT_LE(norm(g.point - reference), fraction * size)
+        << "point " << g.point.x << " " << g.point.y << " " << g.point.z << " reference "
+        << reference.x << " " << reference.y << " " << reference.z << " size " << size;
+}
+
 void expect_finite(const ContactGeometry& g) {
     EXPECT_TRUE(std::isfinite(g.overlap));
     EXPECT_TRUE(std::isfinite(g.normal.x) && std::isfinite(g.normal.y) && std::isfinite(g.normal.z));
@@ -137,7 +213,9 @@ TEST(CylinderCylinder, TiltedEdgeInAFaceIsFaceEdge) {
     // h_j(z) = (L_j/2) cos30 + R_j sin30 = 0.4330127 + 0.25; with d = (0.2, 0.1, 0.5 + h_j(z) - 0.01)
     // the face of i gives depth L_i/2 + h_j(a_i) - a_i.d = 0.01. The deepest rim point of j is
     // E = d - (L_j/2) a_j + R_j (sqrt3/2, 0, -1/2) = (0.383013, 0.1, 0.49), well inside the face
-    // (radius 0.396 < 1), so sideways pushes cost far more. Point E + (0.005) z.
+    // (radius 0.396 < 1), so sideways pushes cost far more. Point: the centroid of the contact
+    // section, the corner of j cut by the mid-depth plane z = 0.495; it lies within the corner's
+    // reach of E + 0.005 z: 0.005 / sin30 along the face, 0.005 / cos30 along the band.
     const double c30 = std::sqrt(3.0) / 2.0;
     const Vec3 a_j{0.5, 0, c30};
     const double h_j = 0.5 * c30 + 0.25;
@@ -149,7 +227,9 @@ TEST(CylinderCylinder, TiltedEdgeInAFaceIsFaceEdge) {
     expect_vec_near(g.normal, {0, 0, 1}, 1e-12, "normal");
     const Vec3 e = d - 0.5 * a_j + 0.5 * Vec3{c30, 0, -0.5};
     EXPECT_NEAR(e.z, 0.49, 1e-12);
-    expect_vec_near(g.point, e + Vec3{0, 0, 0.005}, 1e-12, "point");
+    EXPECT_LE(norm(g.point - (e + Vec3{0, 0, 0.005})), 0.005 / 0.5 + 0.005 / c30);
+    expect_section_centroid(g, Cylinder{1.0, 1.0}, make_pose({0, 0, 0}, {0, 0, 1}),
+                            Cylinder{0.5, 1.0}, make_pose(d, a_j), 0.01);
     EXPECT_EQ(g.scenario, Scenario::face_edge);
 }
 
@@ -185,7 +265,8 @@ TEST(CylinderCylinder, TiltedDiskRimAgainstABandIsBandEdge) {
     // d = (R_i + h_j(x) - 0.01, 0, 0), h_j(x) = 0.1 sin30 + 0.5 cos30. n = x is critical on the band
     // circle by the y -> -y mirror; tilting n towards +-z costs L_i/2 = 1 per radian against a gain
     // of at most |z . P_j| = 0.163, so it is the minimum: depth 0.01. Deepest point of j:
-    // d - 0.1 a_j + 0.5 (-cos30, 0, sin30) = (0.49, 0, 0.25 - 0.0866), point 0.005 further along x.
+    // d - 0.1 a_j + 0.5 (-cos30, 0, sin30) = (0.49, 0, 0.25 - 0.0866). Point: on the mid-depth
+    // plane x = 0.495, at the centroid of j's rim corner cut by it (brute force).
     const double c30 = std::sqrt(3.0) / 2.0;
     const Vec3 a_j{0.5, 0, c30};
     const double h_j = 0.1 * 0.5 + 0.5 * c30;
@@ -195,7 +276,10 @@ TEST(CylinderCylinder, TiltedDiskRimAgainstABandIsBandEdge) {
     ASSERT_TRUE(g.touching);
     EXPECT_NEAR(g.overlap, 0.01, 1e-12);
     expect_vec_near(g.normal, {1, 0, 0}, 1e-9, "normal");
-    expect_vec_near(g.point, {0.495, 0, 0.25 - 0.1 * c30}, 1e-9, "point");
+    EXPECT_NEAR(g.point.x, 0.495, 1e-12);
+    EXPECT_LE(norm(g.point - Vec3{0.495, 0, 0.25 - 0.1 * c30}), 0.005 / 0.5 + 0.005 / c30);
+    expect_section_centroid(g, Cylinder{0.5, 2.0}, make_pose({0, 0, 0}, {0, 0, 1}),
+                            Cylinder{0.5, 0.2}, make_pose(d, a_j), 0.01);
     EXPECT_EQ(g.scenario, Scenario::band_edge);
 }
 
@@ -232,7 +316,14 @@ TEST(CylinderCylinder, TwoRimsTouchingAreEdgeEdge) {
     ASSERT_TRUE(g.touching);
     EXPECT_NEAR(g.overlap, 0.01, 1e-10);
     expect_vec_near(g.normal, r.n, 1e-7, "normal");
-    expect_vec_near(g.point, r.point, 1e-7, "point");
+    // The half turn maps the contact section onto itself, so its centroid lies on the turn's
+    // line through r.point (along t, perpendicular to n).
+    const double s = 1.0 / std::sqrt(2.0);
+    const Vec3 t = normalized(s * Vec3{0, 1, 0} + s * s * Vec3{1, 0, -1});
+    Vec3 off_line = reject(g.point - r.point, t);
+    EXPECT_LE(norm(off_line), 1e-3 * 0.1);
+    expect_section_centroid(g, r.shape, make_pose({0, 0, 0}, {0, 0, 1}), r.shape,
+                            make_pose(r.x_j, r.a_j), 0.01);
     EXPECT_EQ(g.scenario, Scenario::edge_edge);
 }
 
@@ -262,7 +353,8 @@ TEST(CylinderCylinder, GuoSpecialCaseRadialBeatsAxialPush) {
     ASSERT_TRUE(g.touching);
     EXPECT_NEAR(g.overlap, radial, 1e-10);
     expect_vec_near(g.normal, {1, 0, 0}, 1e-7, "normal");
-    expect_vec_near(g.point, e + Vec3{0.5 * radial, 0, 0}, 1e-7, "point");
+    EXPECT_NEAR(g.point.x, e.x + 0.5 * radial, 1e-9);
+    expect_section_centroid(g, ci, pose_i, cj, pose_j, 0.01);
     EXPECT_EQ(g.scenario, Scenario::band_edge);
 }
 
@@ -288,7 +380,8 @@ TEST(CylinderCylinder, ThinDiskStraddlingAnEdgeIsBandEdge) {
     ASSERT_TRUE(g.touching);
     EXPECT_NEAR(g.overlap, 0.01, 1e-10);
     expect_vec_near(g.normal, n, 1e-7, "normal");
-    expect_vec_near(g.point, corner - 0.005 * n, 1e-7, "point");
+    EXPECT_NEAR(dot(g.point - (corner - 0.005 * n), n), 0.0, 1e-9);
+    expect_section_centroid(g, ci, pose_i, cj, pose_j, 0.01);
     EXPECT_EQ(g.scenario, Scenario::band_edge);
 }
 
@@ -517,6 +610,179 @@ TEST(CylinderCylinderProperties, DegenerateAxesGiveFiniteResults) {
             }
         }
     }
+}
+
+// ------------------------------------------------------------------ contact point (section)
+
+// Places j (axis a_j) along the unit direction `towards` from i so that the depth is `depth`
+// (bisection on the distance; the depth grows as j moves in).
+Pose place_at_depth(const Cylinder& ci, const Pose& pose_i, const Cylinder& cj, Vec3 a_j,
+                    Vec3 towards, double depth) {
+    double in = 0.0, out = bounding_radius(ci) + bounding_radius(cj);
+    for (int k = 0; k < 100; ++k) {
+        const double middle = 0.5 * (in + out);
+        const auto g = collide(ci, pose_i, cj, make_pose(pose_i.position + middle * towards, a_j));
+        if (g.touching && g.overlap > depth) {
+            in = middle;
+        } else {
+            out = middle;
+        }
+    }
+    return make_pose(pose_i.position + out * towards, a_j);
+}
+
+// A disk j resting on the face of a wider i, its axis tilted by theta: as theta -> 0 the point
+// tends to the lens centroid of the face-face label (here j's face centre over i's face, j well
+// inside it), continuously through the 1e-9 rad label tolerance; for theta >> depth / R it tends
+// to the lowest rim point (the support point) at mid-depth. In between it moves monotonically
+// towards the rim, through the centroid of the face's part beyond the mid-depth plane.
+TEST(CylinderCylinderContactPoint, TiltedDiskOnAFaceMovesFromTheLensCentreToTheRim) {
+    const Cylinder ci{1.0, 1.0}, cj{0.5, 0.25};
+    const Pose pose_i = make_pose({0, 0, 0}, {0, 0, 1});
+    const Vec3 centre_j{0.1, 0.05, 0.0};
+    const double depth = 0.004;
+    double last = -1.0;
+    for (const double theta : {0.0, 1e-12, 1e-9, 2e-9, 1e-7, 1e-5, 1e-4, 1e-3, 2e-3, 4e-3, 8e-3,
+                               1.6e-2, 3.2e-2, 0.1, 0.3}) {
+        const Vec3 a_j{std::sin(theta), 0.0, std::cos(theta)};
+        const double lift = extent(cj, a_j, {0, 0, 1}) + 0.5 - depth;
+        const Pose pose_j = make_pose(centre_j + Vec3{0, 0, lift}, a_j);
+        const auto g = collide(ci, pose_i, cj, pose_j);
+        ASSERT_TRUE(g.touching) << theta;
+        EXPECT_NEAR(g.overlap, depth, 1e-12) << theta;
+        const Vec3 face_centre = centre_j + Vec3{0, 0, lift} - 0.5 * cj.length * a_j;
+        const Vec3 rim = face_centre + cj.radius * normalized(reject({1, 0, 0}, a_j));
+        // Position along the tilt, from j's face centre (0) to its low rim (R_j).
+        const double along = dot(g.point - face_centre, normalized(reject({1, 0, 0}, a_j)));
+        EXPECT_NEAR(dot(g.point, {0, 0, 1}), 0.5 - 0.5 * depth, 1e-9) << theta;
+        EXPECT_GE(along, last - 1e-9) << theta;
+        last = along;
+        if (theta * cj.radius < 0.25 * depth) {
+            // The whole face lies beyond the mid-depth plane: the section is j's face disk (an
+            // ellipse of axes R_j, R_j / cos theta) and the point its centre, the lens centroid.
+            EXPECT_NEAR(along, 0.0, 1e-9 + 1e-3 * theta) << theta;
+            EXPECT_NEAR(g.point.y, centre_j.y, 1e-9 + 1e-3 * theta) << theta;
+        }
+        if (theta >= 0.1) {
+            // Section: the corner of the rim beyond the plane, within ~ sqrt(2 R (depth/2) / theta)
+            // of the rim point along the rim and depth / (2 theta) inwards.
+            EXPECT_LE(norm(reject(g.point - rim, {0, 0, 1})), 0.5 * depth / theta + 1e-9) << theta;
+        }
+        if (theta > 2e-9) expect_section_centroid(g, ci, pose_i, cj, pose_j, 0.01);
+    }
+    EXPECT_GT(last, 0.95 * cj.radius);
+}
+
+// The cases where the support point jumps while overlap and normal barely move: the tilt of j
+// changes sign or turns round. The point must move by no more than a small multiple of the tilt
+// change times the body size, not by a rim-to-rim distance.
+TEST(CylinderCylinderContactPoint, IsContinuousWhereTheSupportPointJumps) {
+    const Pose pose_i = make_pose({0, 0, 0}, {0, 0, 1});
+    // (1) A disk on a face, tilt 1e-6 rad turning round the vertical (face-edge near face-face).
+    {
+        const Cylinder ci{1.0, 1.0}, cj{0.5, 0.25};
+        Vec3 previous{};
+        for (int k = 0; k <= 16; ++k) {
+            const double phi = 2.0 * pi * k / 16, theta = 1e-6;
+            const Vec3 a_j{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                           std::cos(theta)};
+            const auto g = collide(ci, pose_i, cj,
+                                   make_pose({0.2, 0, extent(cj, a_j, {0, 0, 1}) + 0.5 - 0.004}, a_j));
+            ASSERT_TRUE(g.touching);
+            EXPECT_EQ(g.scenario, Scenario::face_edge);
+            if (k > 0) {
+                EXPECT_LE(norm(g.point - previous), 1e-5) << k;
+            }
+            previous = g.point;
+        }
+    }
+    // (2) A rod lying on a face, tilted by +-eps about y (face-edge near face-band): the support
+    // point flips between the rod's ends, L apart.
+    // (3) A rod beside a rod, tilted by +-eps (band-edge near band-band parallel).
+    // The section point does not stay put: it follows the tilt, as a patch centroid must. The
+    // section is the rod's strip beyond the mid-depth plane, of half-width sqrt(2 R h(s)) along the
+    // rod (h << R), where h falls linearly by eps per unit length from delta/2 at the deep end, so
+    // h = h_c - eps s about the middle (h_c = (delta - eps L)/2 for the on-face rod, delta_c / 2
+    // with delta_c the depth at the rod's middle beside the column). To first order in eps s / h_c
+    // the centroid lies eps L^2 / (24 h_c) from the middle towards the deep end, so +-eps differ
+    // by eps L^2 / (12 h_c): 8.8e-3 at eps = 1e-4 (9.3e-3 measured; the 25 % margin covers the
+    // curvature of sqrt and the -h^2 term of the half-width). Linear in eps, 1e-6 at eps = 1e-8:
+    // continuous, against the support point's jump of L = 1.
+    const Cylinder plate{2.0, 1.0}, rod{0.1, 1.0}, column{0.5, 2.0};
+    const double depth = 0.002;
+    const auto tilt_shift = [](double eps, double length, double half_depth) {
+        return 1.25 * eps * length * length / (24.0 * half_depth);
+    };
+    for (const double eps : {1e-8, 1e-6, 1e-4}) {
+        const Vec3 plus{std::cos(eps), 0, std::sin(eps)}, minus{std::cos(eps), 0, -std::sin(eps)};
+        const auto on_face = [&](Vec3 a) {
+            return collide(plate, pose_i, rod, place_at_depth(plate, pose_i, rod, a, {0, 0, 1}, depth));
+        };
+        const auto a = on_face(plus), b = on_face(minus);
+        ASSERT_TRUE(a.touching && b.touching);
+        EXPECT_LE(norm(a.point - b.point),
+                  2.0 * tilt_shift(eps, rod.length, 0.5 * (depth - eps * rod.length)) + 1e-9)
+            << eps;
+        const Vec3 up_plus{std::sin(eps), 0, std::cos(eps)}, up_minus{-std::sin(eps), 0, std::cos(eps)};
+        const auto beside = [&](Vec3 a_j) {
+            return collide(column, pose_i, rod,
+                           make_pose({0.598, 0, 0.1}, a_j));
+        };
+        const auto c = beside(up_plus), d = beside(up_minus);
+        ASSERT_TRUE(c.touching && d.touching);
+        EXPECT_EQ(c.scenario, Scenario::band_edge);
+        // Depth at the rod's middle: R_column + R_rod - 0.598.
+        const double shift = tilt_shift(eps, rod.length, 0.5 * depth);
+        EXPECT_LE(norm(c.point - d.point), 2.0 * shift + 1e-9) << eps;
+        EXPECT_NEAR(c.point.z, 0.1, 1e-3 + shift) << eps;  // the middle of the rod's contact line
+    }
+    // (4) Rods crossing at a small angle (band-band skewed near parallel): the clamped closest
+    // points of the axes jumped between the ends as the angle changed sign. The labels are
+    // band-edge (n across one axis, 1e-4 off the other); the local depth falls by eps per unit
+    // length over the common stretch (0.7), so the point follows the tilt as in (3).
+    for (const double eps : {1e-6, 1e-4}) {
+        const Vec3 plus{std::sin(eps), std::cos(eps), 0}, minus{-std::sin(eps), std::cos(eps), 0};
+        const Pose pose_y = make_pose({0, 0, 0}, {0, 1, 0});
+        const auto c = collide(rod, pose_y, rod, make_pose({0.198, 0.3, 0}, plus));
+        const auto d = collide(rod, pose_y, rod, make_pose({0.198, 0.3, 0}, minus));
+        ASSERT_TRUE(c.touching && d.touching);
+        EXPECT_LE(norm(c.point - d.point), 2.0 * tilt_shift(eps, 0.7, 0.5 * depth) + 1e-9) << eps;
+        EXPECT_NEAR(c.point.y, 0.15, 1e-3) << eps;  // middle of the common stretch [-0.2, 0.5]
+    }
+}
+
+// Random touching pairs of every aspect ratio: for the labels whose point is the section
+// centroid (face-edge, band-edge, edge-edge, band-band skewed), the point is on the mid-depth
+// plane, inside both bodies, and within 3 % of the section's size of the brute-force centroid.
+// Budget: the 8-chord Gauss-Legendre rule over the section's own extent converges fast where
+// the chord length is smooth (disk, ellipse) and band-band skewed is an exact polygon; a kink
+// inside the range (a corner of the section) costs up to ~1 % (0.2 % the worst seen); the
+// reference is good to about a cell, 0.2-0.5 %.
+TEST(CylinderCylinderContactPoint, MatchesBruteForceSectionCentroidOnRandomPairs) {
+    std::mt19937_64 rng(2024);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    int checked = 0;
+    for (int k = 0; k < 400 && checked < 40; ++k) {
+        RandomPair p = random_pair(rng);
+        const Vec3 towards = normalized(p.pj.position - p.pi_.position);
+        if (!(norm(p.pj.position - p.pi_.position) > 0.0)) continue;
+        const double smallest = std::fmin(std::fmin(p.ci.radius, p.ci.length),
+                                          std::fmin(p.cj.radius, p.cj.length));
+        const Pose pose_j = place_at_depth(p.ci, p.pi_, p.cj, axis(p.pj), towards,
+                                           (0.002 + 0.02 * unit(rng)) * smallest);
+        const auto g = collide(p.ci, p.pi_, p.cj, pose_j);
+        if (!g.touching || g.scenario == Scenario::face_face || g.scenario == Scenario::face_band ||
+            g.scenario == Scenario::band_band_parallel)
+            continue;
+        Vec3 reference;
+        double size = 0.0;
+        if (!brute_force_section_centroid(p.ci, p.pi_, p.cj, pose_j, g.normal, g.point, reference,
+                                          size))
+            continue;  // a sliver too thin for the reference grid
+        ++checked;
+        expect_section_centroid(g, p.ci, p.pi_, p.cj, pose_j, 0.03);
+    }
+    EXPECT_GE(checked, 20);
 }
 
 TEST(CylinderCylinderProperties, NearParallelStackIsContinuous) {

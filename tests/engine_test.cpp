@@ -12,6 +12,7 @@
 #include <string>
 
 #include "contact/cylinder_cylinder.hpp"
+#include "contact/cylinder_plane.hpp"
 #include "io/config.hpp"
 #include "io/run_output.hpp"
 
@@ -68,6 +69,33 @@ TEST(EngineRest, BandDownRestsAtRadiusMinusHertzOverlap) {
     const double delta = static_wall_overlap(shape, simulation.settings().material, 9.81);
     EXPECT_NEAR(simulation.positions()[0].z, shape.radius - delta, 1e-3 * delta);
     EXPECT_EQ(simulation.wall_geometries()[0].scenario, Scenario::band_plane);
+}
+
+// The wall's flat-face point (the centroid of the face's part below the floor) moves with the
+// tilt, as a patch centroid must, so it is not conservative (docs/contact_point.md): a follower
+// force that could feed a rocking flutter. A cylinder set down on its face with a small tilt,
+// inside the face-plane label (1e-4 rad) and in the blend to the rim point (1.5e-3 rad), must
+// come to rest (measured: 5e-11 m g d_p at 0.5 s, 3e-30 at 1 s, from either tilt). It rests at a
+// tilt of 1.001e-3 rad, not 0: while the whole face is below the floor (tilt < delta / 2R =
+// 1.4e-3) the flat rule's point is the face centre, (L/2) tilt uphill of the centre of mass, so
+// the weight tips it further; the blend to the rim point, from plane_flat_tolerance on, moves the
+// point downhill by R per 1e-3 rad and balances it just past the tolerance (label edge-plane).
+TEST(EngineRest, SlightlyTiltedFaceComesToRestOnTheFloor) {
+    for (const double tilt : {1e-4, 1.5e-3}) {
+        Simulation simulation(table2_settings());
+        const Cylinder shape = table2_shape();
+        const Quat tilted = quat_from_axis_angle({1.0, 0.0, 0.0}, tilt);
+        const double lowest = 0.5 * shape.length * std::cos(tilt) + shape.radius * std::sin(tilt);
+        simulation.add_particle(shape, {{0.1, 0.1, lowest + 1e-5}, tilted});
+        run_for(simulation, 0.5);
+        const double early = simulation.relative_kinetic_energy();
+        run_for(simulation, 0.5);
+        const double late = simulation.relative_kinetic_energy();
+        EXPECT_LT(late, 1e-20) << tilt;
+        EXPECT_LE(late, early) << tilt;
+        const Vec3 a = rotate(simulation.orientations()[0], Vec3{0, 0, 1});
+        EXPECT_LT(norm(cross(a, Vec3{0, 0, 1})), 1.1 * plane_flat_tolerance) << tilt;
+    }
 }
 
 // Dropped on an edge, tilted by `tilt` from the vertical, the cylinder must topple onto the
@@ -327,7 +355,7 @@ TEST(EngineSettling, MovingBodyNeverSettles) {
 // by ~2e-7 m and ~5e-5 rad, overlap and normal hardly change, yet the band-edge contact point
 // hops by 6.1 mm (0.6 d_p). Such hops, on ~3 % of the contacts each step, move where the
 // contact force acts and so kick the torques: the energy source that keeps a bed from settling.
-TEST(EngineNarrowPhase, DISABLED_ContactPointIsContinuousUnderATinyMove) {
+TEST(EngineNarrowPhase, ContactPointIsContinuousUnderATinyMove) {
     const Cylinder shape{0.005, 0.01};
     const Pose i0{{0.039015479483778696, 0.012552016642365785, 0.032132436356598924},
                   {0.83402787433090209, 0.15649954356743653, -0.47077726465004843, 0.24140042417294791}};
@@ -363,6 +391,24 @@ TEST(EnginePour, SmallPourSettlesWithSmallOverlapAndPlausiblePacking) {
     EXPECT_GT(fraction, 0.35);  // crude measure: the rough top layer counts as bed
     EXPECT_LT(fraction, 0.75);
     for (const Vec3& x : simulation.positions()) EXPECT_GT(x.z, 0.0);
+}
+
+// A pour deep enough for the rocking that kept beds from settling: 100 particles in a 0.05 m box
+// (about 4 layers, 280 contacts at rest, many of them a face or a band nearly flat on another
+// body). With the support point as the contact point of the edge labels this bed never settles
+// at the default threshold: its mean kinetic energy plateaus at 1.4-2.8e-5 m g d_p to t = 1.5 s
+// (measured on the code before the contact-section point), driven by the point jumping between
+// rim points under a tiny tilt. With the section centroid it settles at t = 0.51 s, at
+// 2-4e-7 m g d_p, max overlap 6.5e-3 d_p (13 s wall on one shared core).
+TEST(EnginePour, RockingProneBedSettlesAtTheDefaultThreshold) {
+    Config config = small_pour_config(100, 0.05, 0.2);
+    config.run.max_time = 1.0;
+    Simulation simulation = make_pour(config, 1);
+    const RunSummary summary = simulation.run();
+    EXPECT_EQ(summary.reason, StopReason::settled) << "t = " << summary.simulated_time;
+    EXPECT_LT(summary.relative_kinetic_energy, config.settling.kinetic_energy_threshold);
+    EXPECT_LT(summary.max_overlap, 0.01 * config.particles.equivalent_diameter);
+    EXPECT_GT(summary.pair_contacts, 200u);
 }
 
 }  // namespace

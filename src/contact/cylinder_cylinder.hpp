@@ -165,6 +165,11 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
             closest_points_of_segments(x_i, axis_i, 0.5 * cylinder_i.length, x_j, axis_j,
                                        0.5 * cylinder_j.length, on_i, on_j);
             result.point = 0.5 * ((on_i + cylinder_i.radius * n) + (on_j - cylinder_j.radius * n));
+            // The centroid of the crossing of the two band sections: the same point where the
+            // crossing lies within both rods, and continuous where it moves past an end or the
+            // axes turn parallel (the clamped closest points jump there).
+            Vec3 centroid;
+            if (band_crossing_point(pair, n, overlap, centroid)) result.point = x_i + centroid;
             break;
         }
         default: {
@@ -178,6 +183,13 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
                 result.point = deepest_j + (0.5 * overlap) * n;
             else
                 result.point = deepest_i - (0.5 * overlap) * n;
+            // That point jumps between rim points where a face or a band of the edge body lies
+            // nearly flat on the other body; the centroid of the contact section does not, and
+            // tends to it for a sharp, shallow edge contact (contact_section_point).
+            Vec3 e1, e2, centroid;
+            section_frame(n, axis_i, axis_j, offset, reach, e1, e2);
+            if (contact_section_point(pair, n, overlap, e1, e2, result.point - x_i, centroid))
+                result.point = x_i + centroid;
             break;
         }
     }

@@ -740,6 +740,396 @@ CYLPACK_HD Vec3 face_band_point(const Cylinder& ci, Vec3 xi, const Cylinder& cj,
     return line_base + t * aj + (0.5 * overlap) * n;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Contact point of the edge labels: centroid of the contact section (docs/contact_point.md).
+//
+// The contact plane is the plane perpendicular to n at mid-depth, halfway between the support
+// planes of i (in n) and j (in -n). The midpoint of the two deepest points lies on it and inside
+// both bodies (for an edge, face or band, s - t n stays in the body for 0 <= t < its thickness
+// along n), so the section S of the overlap by that plane, the intersection of the two bodies'
+// plane sections, is a convex region with an interior. Its area centroid lies in S, hence in both
+// bodies, and moves continuously with the poses wherever n and the depth do. It is the support
+// point for a shallow, sharp edge contact and the centre of the contact patch where a face or a
+// band lies nearly flat on the other body, where the support point jumps between rim points.
+
+// A posed cylinder for the section computations: centre (m, in the caller's frame), unit axis.
+struct SectionBody {
+    Vec3 centre;
+    Vec3 axis;
+    double radius, half_length;
+};
+
+// Roots lo <= hi of a t^2 + 2 b t + c = 0 (a > 0), by the cancellation-free form; false if none.
+CYLPACK_HD bool quadratic_roots(double a, double b, double c, double& lo, double& hi) {
+    const double discriminant = b * b - a * c;
+    if (discriminant < 0.0) return false;
+    const double q = -(b + std::copysign(std::sqrt(discriminant), b));
+    if (q == 0.0) {
+        lo = hi = 0.0;
+        return true;
+    }
+    const double r0 = q / a, r1 = c / q;
+    lo = std::fmin(r0, r1);
+    hi = std::fmax(r0, r1);
+    return true;
+}
+
+// The interval [lo, hi] of t for which p + t u (u unit) lies in the infinite cylinder of radius R
+// about the body's axis; false where it misses. A line along the axis gives all t or none.
+CYLPACK_HD bool line_in_lateral(const SectionBody& c, Vec3 p, Vec3 u, double& lo, double& hi) {
+    const Vec3 r = p - c.centre;
+    const Vec3 r_across = reject(r, c.axis), u_across = reject(u, c.axis);
+    const double a = norm_squared(u_across);
+    const double constant = norm_squared(r_across) - c.radius * c.radius;
+    if (a > 0.0) return quadratic_roots(a, dot(r_across, u_across), constant, lo, hi);
+    lo = -HUGE_VAL;
+    hi = HUGE_VAL;
+    return constant <= 0.0;
+}
+
+// The interval of t for which p + t u (u unit) lies in the solid cylinder; false where empty.
+CYLPACK_HD bool line_in_cylinder(const SectionBody& c, Vec3 p, Vec3 u, double& lo, double& hi) {
+    if (!line_in_lateral(c, p, u, lo, hi)) return false;
+    const double r_along = dot(c.axis, p - c.centre), u_along = dot(c.axis, u);
+    if (u_along != 0.0) {
+        const double t0 = (-c.half_length - r_along) / u_along;
+        const double t1 = (c.half_length - r_along) / u_along;
+        lo = std::fmax(lo, std::fmin(t0, t1));
+        hi = std::fmin(hi, std::fmax(t0, t1));
+    } else if (std::fabs(r_along) > c.half_length) {
+        return false;
+    }
+    return lo <= hi;
+}
+
+// Extent [lo, hi] along e1 of the section of cylinder c by the plane origin + xi e1 + eta e2
+// (e1, e2, n orthonormal); false where the plane misses c. The section is the ellipse E cut from
+// the plane by the infinite cylinder, between the two lines where the face planes cut the plane;
+// a linear function on it is extreme either at an extreme point of E that lies between those
+// lines, or at an end of the chord of E on one of them, so those are the only candidates.
+CYLPACK_HD bool section_extent(const SectionBody& c, Vec3 origin, Vec3 n, Vec3 e1, Vec3 e2,
+                               double& lo, double& hi) {
+    lo = HUGE_VAL;
+    hi = -HUGE_VAL;
+    const Vec3 r0 = origin - c.centre;
+    const double a1 = dot(c.axis, e1), a2 = dot(c.axis, e2), an = dot(c.axis, n);
+    const double along0 = dot(c.axis, r0);
+    const double in_plane = a1 * a1 + a2 * a2;
+    if (in_plane > 0.0) {
+        // Face line: along0 + a1 xi + a2 eta = +-L/2, through base = offset (a1, a2), direction
+        // (-a2, a1)/|g|.
+        const double g = std::sqrt(in_plane);
+        const Vec3 direction = (-a2 / g) * e1 + (a1 / g) * e2;
+        for (int side = -1; side <= 1; side += 2) {
+            const double offset = (side * c.half_length - along0) / in_plane;
+            const Vec3 base = origin + (offset * a1) * e1 + (offset * a2) * e2;
+            double t0, t1;
+            if (!line_in_lateral(c, base, direction, t0, t1)) continue;
+            const double xi0 = offset * a1 - t0 * a2 / g, xi1 = offset * a1 - t1 * a2 / g;
+            lo = std::fmin(lo, std::fmin(xi0, xi1));
+            hi = std::fmax(hi, std::fmax(xi0, xi1));
+        }
+    }
+    // Extreme points of E along e1. In the plane's coordinates y, E is y^T A y + 2 b.y + c0 <= 0
+    // with A = I - g g^T (det A = (a.n)^2), b = (e1.r0', e2.r0'), r0' the part of r0 across the
+    // axis; centre y0 = -A^-1 b, E = {(y - y0)^T A (y - y0) <= kappa}, kappa = b^T A^-1 b - c0, and
+    // the extremes along e1 are y0 +- sqrt(kappa / (A^-1)_11) A^-1 e1. Below det 1e-12 the centre
+    // lies >= 1e6 R away along the axis, beyond the face lines, which then give the extent.
+    const double det = an * an;
+    if (det > 1e-12) {
+        const Vec3 r0_across = reject(r0, c.axis);
+        const double b1 = dot(e1, r0_across), b2 = dot(e2, r0_across);
+        const double c0 = norm_squared(r0_across) - c.radius * c.radius;
+        const double i11 = (1.0 - a2 * a2) / det, i12 = a1 * a2 / det, i22 = (1.0 - a1 * a1) / det;
+        const double y1 = -(i11 * b1 + i12 * b2), y2 = -(i12 * b1 + i22 * b2);
+        const double kappa = -(b1 * y1 + b2 * y2) - c0;
+        if (kappa > 0.0 && i11 > 0.0) {
+            const double scale = std::sqrt(kappa / i11);
+            for (int side = -1; side <= 1; side += 2) {
+                const double x1 = y1 + side * scale * i11, x2 = y2 + side * scale * i12;
+                if (std::fabs(along0 + a1 * x1 + a2 * x2) > c.half_length) continue;
+                lo = std::fmin(lo, x1);
+                hi = std::fmax(hi, x1);
+            }
+        }
+    }
+    return lo <= hi;
+}
+
+// Lines across the contact section (section_centroid): 8-point Gauss-Legendre in theta over
+// (0, pi), as (cos theta_k, w_k sin theta_k), the weight already carrying the Jacobian of
+// xi = mid + half cos theta.
+inline constexpr int section_lines = 8;
+inline constexpr double section_nodes[section_lines][2] = {
+    {-0.9980552138505069, 0.009912027615086503}, {-0.949425384298819, 0.10968247133521508},
+    {-0.7348899387554323, 0.334189396145489},    {-0.28416792390192885, 0.546216104904207},
+    {0.2841679239019288, 0.546216104904207},     {0.7348899387554324, 0.3341893961454889},
+    {0.949425384298819, 0.10968247133521508},    {0.9980552138505068, 0.009912027615086543}};
+
+// Common chord of ci and cj on the line origin + xi e1 + t e2: its ends in t, and its length
+// end - start (negative where the two chords are apart; `miss` where the line misses a body).
+// Both sections are convex, so the length is a concave function of xi wherever it is defined.
+CYLPACK_HD double common_chord(const SectionBody& ci, const SectionBody& cj, Vec3 origin, Vec3 e1,
+                               Vec3 e2, double xi, double miss, double& start, double& end) {
+    const Vec3 p = origin + xi * e1;
+    double lo_a, hi_a, lo_b, hi_b;
+    if (!line_in_cylinder(ci, p, e2, lo_a, hi_a) || !line_in_cylinder(cj, p, e2, lo_b, hi_b))
+        return miss;
+    start = std::fmax(lo_a, lo_b);
+    end = std::fmin(hi_a, hi_b);
+    return end - start;
+}
+
+// End of the section's extent along e1 between outside (chord length g_out <= 0) and inside
+// (g_in > 0): the one zero of the concave chord length there, which it crosses with a nonzero
+// slope (two boundaries crossing) unless they touch. Regula falsi with the Anderson-Bjorck
+// scaling of the end kept twice (Galdino 2011 compares it with Illinois) converges superlinearly
+// to it; the result is good to `tolerance` (m), so the end moves continuously with the poses to
+// that resolution.
+CYLPACK_HD double section_end(const SectionBody& ci, const SectionBody& cj, Vec3 origin, Vec3 e1,
+                              Vec3 e2, double outside, double g_out, double inside, double g_in,
+                              double tolerance) {
+    int kept = 0;  // which end the last step kept: -1 outside, +1 inside
+    for (int k = 0; k < 40 && std::fabs(inside - outside) > tolerance; ++k) {
+        const double x = (outside * g_in - inside * g_out) / (g_in - g_out);
+        double start, end;
+        const double g = common_chord(ci, cj, origin, e1, e2, x, g_out, start, end);
+        if (g == 0.0) return x;
+        if (g > 0.0) {
+            if (kept == 1) {
+                const double m = 1.0 - g / g_in;
+                g_out *= m > 0.0 ? m : 0.5;
+            }
+            inside = x;
+            g_in = g;
+            kept = 1;
+        } else {
+            if (kept == -1) {
+                const double m = 1.0 - g / g_out;
+                g_in *= m > 0.0 ? m : 0.5;
+            }
+            outside = x;
+            g_out = g;
+            kept = -1;
+        }
+    }
+    return 0.5 * (inside + outside);
+}
+
+// Area centroid of the intersection of the sections of ci and cj by the plane through origin
+// perpendicular to n, as a point of that plane; false where it is empty. seed: a point of the
+// plane inside both sections (the caller's support-point midpoint). The range along e1 is the
+// extent of the intersection itself, not the common extent of the two sections (which can be
+// much wider, where two slivers cross): from the common extent (section_extent), each end is
+// moved in to the zero of the concave common chord length (section_end), found from the seed.
+// Chords along e2 are exact (line_in_cylinder); across them, xi = mid + half cos(theta), and the
+// integral over theta of chord(theta) sin(theta) by 8-point Gauss-Legendre (section_nodes): the
+// substitution makes the integrand smooth at both kinds of range end (a chord length growing as
+// a square root at a smooth end, linearly at a corner), so the rule converges fast wherever the
+// chord length is smooth, and its symmetric nodes put the centroid of a disk or an ellipse at its
+// centre. The error comes from kinks inside the range (corners of the section), ~1e-3 of the
+// section's size. The range ends are continuous in the poses, so the centroid is too.
+CYLPACK_HD bool section_centroid(const SectionBody& ci, const SectionBody& cj, Vec3 origin, Vec3 n,
+                                 Vec3 e1, Vec3 e2, Vec3 seed, Vec3& centroid) {
+    double lo_i, hi_i, lo_j, hi_j;
+    if (!section_extent(ci, origin, n, e1, e2, lo_i, hi_i) ||
+        !section_extent(cj, origin, n, e1, e2, lo_j, hi_j))
+        return false;
+    double lo = std::fmax(lo_i, lo_j), hi = std::fmin(hi_i, hi_j);
+    if (!(hi > lo)) return false;
+    {
+        const double span = hi - lo, tolerance = 1e-10 * span;
+        const double miss = -span;  // a line missing a body at an end, by rounding
+        double start, end;
+        double inside = clamp(dot(seed - origin, e1), lo, hi);
+        double g_in = common_chord(ci, cj, origin, e1, e2, inside, miss, start, end);
+        if (!(g_in > 0.0)) {
+            inside = 0.5 * (lo + hi);
+            g_in = common_chord(ci, cj, origin, e1, e2, inside, miss, start, end);
+        }
+        if (g_in > 0.0) {
+            // The ends are tried 1e-9 of the span inside: exactly at an extreme point of a
+            // section the line misses it by rounding. A chord there means the end is within that
+            // of the common extent's, which is kept (a jump of at most 1e-9 of the span).
+            const double nudge = 1e-9 * span, near_lo = lo + nudge, near_hi = hi - nudge;
+            const double g_lo = common_chord(ci, cj, origin, e1, e2, near_lo, miss, start, end);
+            const double g_hi = common_chord(ci, cj, origin, e1, e2, near_hi, miss, start, end);
+            const double new_lo =
+                g_lo < 0.0 && near_lo < inside
+                    ? section_end(ci, cj, origin, e1, e2, near_lo, g_lo, inside, g_in, tolerance)
+                    : lo;
+            if (g_hi < 0.0 && near_hi > inside)
+                hi = section_end(ci, cj, origin, e1, e2, near_hi, g_hi, inside, g_in, tolerance);
+            lo = new_lo;
+        }
+    }
+    const double middle = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+    double area = 0.0, moment_1 = 0.0, moment_2 = 0.0;
+    for (int k = 0; k < section_lines; ++k) {
+        const double xi = middle + half * section_nodes[k][0], weight = section_nodes[k][1];
+        double start, end;
+        const double chord = common_chord(ci, cj, origin, e1, e2, xi, 0.0, start, end);
+        if (chord > 0.0) {
+            area += weight * chord;
+            moment_1 += weight * chord * xi;
+            moment_2 += weight * chord * 0.5 * (start + end);
+        }
+    }
+    if (!(area > 0.0)) return false;
+    centroid = origin + (moment_1 / area) * e1 + (moment_2 / area) * e2;
+    return true;
+}
+
+// Frame (e1, e2) of the contact plane for section_centroid: e2, the direction of the chords, is
+// the principal direction of the tensor t_i t_i^T + t_j t_j^T + s s^T, t = the part of each axis
+// in the plane (long for a band lying in it, vanishing for a face), s = n x d / (2 reach) (at most
+// 1/2; it takes over when both faces lie flat, and then sweeps a lens along its line of centres).
+// So the chords run along a band and the sweep crosses its narrow width, whose extent
+// section_extent gives exactly. An eigenvector of a 2x2 tensor is continuous except where its
+// eigenvalues are equal; there (a disk on a disk, concentric) the direction is arbitrary and the
+// rule is exact in every direction.
+CYLPACK_HD void section_frame(Vec3 n, Vec3 axis_i, Vec3 axis_j, Vec3 offset, double reach, Vec3& e1,
+                              Vec3& e2) {
+    Vec3 b1, b2;
+    orthonormal_basis(n, b1, b2);
+    const Vec3 t_i = reject(axis_i, n), t_j = reject(axis_j, n);
+    const Vec3 s = cross(n, offset) / (2.0 * reach);
+    const double i1 = dot(t_i, b1), i2 = dot(t_i, b2), j1 = dot(t_j, b1), j2 = dot(t_j, b2);
+    const double s1 = dot(s, b1), s2 = dot(s, b2);
+    const double p = i1 * i1 + j1 * j1 + s1 * s1, r = i2 * i2 + j2 * j2 + s2 * s2;
+    const double q = i1 * i2 + j1 * j2 + s1 * s2;
+    const double largest = 0.5 * (p + r) + std::sqrt(0.25 * (p - r) * (p - r) + q * q);
+    // Either (largest - r, q) or (q, largest - p) is the eigenvector; the larger one is accurate.
+    double u1 = largest - r, u2 = q;
+    if (p < r) {
+        u1 = q;
+        u2 = largest - p;
+    }
+    const double length = std::sqrt(u1 * u1 + u2 * u2);
+    e2 = length > 0.0 ? (u1 / length) * b1 + (u2 / length) * b2 : b1;
+    e1 = cross(e2, n);
+}
+
+// Contact point (relative to i's centre) as the centroid of the contact section: the section of
+// both bodies by the plane perpendicular to n at mid-depth, overlap/2 inside i's support plane;
+// seed (relative to i's centre) a point of that plane in both bodies. False where
+// section_centroid finds it empty (the caller keeps its own point).
+CYLPACK_HD bool contact_section_point(const PairFrame& pair, Vec3 n, double overlap, Vec3 e1,
+                                      Vec3 e2, Vec3 seed, Vec3& point) {
+    const SectionBody body_i{Vec3{}, pair.axis_i, pair.cylinder_i.radius,
+                             0.5 * pair.cylinder_i.length};
+    const SectionBody body_j{pair.offset, pair.axis_j, pair.cylinder_j.radius,
+                             0.5 * pair.cylinder_j.length};
+    const Vec3 origin = (support_extent(pair.cylinder_i, pair.axis_i, n) - 0.5 * overlap) * n;
+    return section_centroid(body_i, body_j, origin, n, e1, e2, seed, point);
+}
+
+// A band's section by a plane parallel to its axis (band-band skewed): the rectangle of the
+// plane's points within R of the axis and between the face planes, as a centre, unit direction
+// along the axis and half-sides in the plane's coordinates (e1, e2 about origin). A normal labelled
+// band lies within feature_angle_tolerance of perpendicular to the axis, so the exact section
+// (an ellipse 1e9 R long, cut by the face lines) differs from the rectangle by far less than
+// rounding of the depth. False where the plane misses the band.
+struct BandStrip {
+    double centre_1, centre_2, along_1, along_2, half_length, half_width;
+};
+
+CYLPACK_HD bool band_strip(const SectionBody& c, Vec3 origin, Vec3 n, Vec3 e1, Vec3 e2,
+                           BandStrip& strip) {
+    const Vec3 relative = c.centre - origin;
+    const double height = dot(relative, n);  // of the axis above the plane (m)
+    const double half_width_squared = c.radius * c.radius - height * height;
+    const Vec3 along = reject(c.axis, n);
+    const double g = norm(along);
+    if (!(half_width_squared > 0.0) || !(g > 0.0)) return false;
+    // Face planes a.(x - centre) = +-L/2 at x = centre - height n + s along/g: s = (+-L/2 +
+    // (a.n) height) / g, a middle shifted by (a.n) height / g (~1e-9 R).
+    const double shift = dot(c.axis, n) * height / g;
+    strip.along_1 = dot(along, e1) / g;
+    strip.along_2 = dot(along, e2) / g;
+    strip.centre_1 = dot(relative, e1) + shift * strip.along_1;
+    strip.centre_2 = dot(relative, e2) + shift * strip.along_2;
+    strip.half_length = c.half_length / g;
+    strip.half_width = std::sqrt(half_width_squared);
+    return true;
+}
+
+// Contact point (relative to i's centre) for band-band skewed: the area centroid of the contact
+// section, which is the intersection of the two band rectangles (band_strip), a convex polygon of
+// at most 8 vertices. It is clipped exactly (Sutherland-Hodgman) and its centroid taken by the
+// shoelace formula, so the point needs no frame and is the same for i and j swapped to rounding.
+// False where the crossing is empty (the caller keeps its own point).
+CYLPACK_HD bool band_crossing_point(const PairFrame& pair, Vec3 n, double overlap, Vec3& point) {
+    const SectionBody body_i{Vec3{}, pair.axis_i, pair.cylinder_i.radius,
+                             0.5 * pair.cylinder_i.length};
+    const SectionBody body_j{pair.offset, pair.axis_j, pair.cylinder_j.radius,
+                             0.5 * pair.cylinder_j.length};
+    const Vec3 origin = (support_extent(pair.cylinder_i, pair.axis_i, n) - 0.5 * overlap) * n;
+    Vec3 e1, e2;
+    orthonormal_basis(n, e1, e2);
+    BandStrip strip_i, strip_j;
+    if (!band_strip(body_i, origin, n, e1, e2, strip_i) ||
+        !band_strip(body_j, origin, n, e1, e2, strip_j))
+        return false;
+    // i's rectangle, about its centre (for precision), clipped by the four sides of j's.
+    constexpr int most = 8;
+    double x[most], y[most], next_x[most], next_y[most];
+    const double u1 = strip_i.along_1, u2 = strip_i.along_2;
+    int count = 0;
+    for (const double a : {1.0, -1.0}) {
+        for (const double b : {1.0, -1.0}) {
+            const double along = a * strip_i.half_length, across = a * b * strip_i.half_width;
+            x[count] = along * u1 - across * u2;
+            y[count] = along * u2 + across * u1;
+            ++count;
+        }
+    }
+    const double c1 = strip_j.centre_1 - strip_i.centre_1, c2 = strip_j.centre_2 - strip_i.centre_2;
+    const double v1 = strip_j.along_1, v2 = strip_j.along_2;
+    // Sides of j: s (p - c).w <= h for w = +-v (half_length) and +-v rotated (half_width).
+    const double side_w1[4] = {v1, -v1, -v2, v2}, side_w2[4] = {v2, -v2, v1, -v1};
+    const double side_h[4] = {strip_j.half_length, strip_j.half_length, strip_j.half_width,
+                              strip_j.half_width};
+    for (int side = 0; side < 4 && count > 0; ++side) {
+        const double w1 = side_w1[side], w2 = side_w2[side], h = side_h[side];
+        int kept = 0;
+        for (int k = 0; k < count; ++k) {
+            const int l = (k + 1) % count;
+            const double below_k = h - ((x[k] - c1) * w1 + (y[k] - c2) * w2);
+            const double below_l = h - ((x[l] - c1) * w1 + (y[l] - c2) * w2);
+            if (below_k >= 0.0 && kept < most) {
+                next_x[kept] = x[k];
+                next_y[kept] = y[k];
+                ++kept;
+            }
+            if ((below_k >= 0.0) != (below_l >= 0.0) && kept < most) {
+                const double t = below_k / (below_k - below_l);
+                next_x[kept] = x[k] + t * (x[l] - x[k]);
+                next_y[kept] = y[k] + t * (y[l] - y[k]);
+                ++kept;
+            }
+        }
+        count = kept;
+        for (int k = 0; k < count; ++k) {
+            x[k] = next_x[k];
+            y[k] = next_y[k];
+        }
+    }
+    double area = 0.0, moment_1 = 0.0, moment_2 = 0.0;
+    for (int k = 0; k < count; ++k) {
+        const int l = (k + 1) % count;
+        const double cross_kl = x[k] * y[l] - x[l] * y[k];
+        area += cross_kl;
+        moment_1 += (x[k] + x[l]) * cross_kl;
+        moment_2 += (y[k] + y[l]) * cross_kl;
+    }
+    if (!(std::fabs(area) > 0.0)) return false;
+    const double p1 = strip_i.centre_1 + moment_1 / (3.0 * area);
+    const double p2 = strip_i.centre_2 + moment_2 / (3.0 * area);
+    point = origin + p1 * e1 + p2 * e2;
+    return true;
+}
+
 // Closest points of segments p0 + s u (|s| <= hu) and q0 + t v (|t| <= hv), unit u, v, not parallel
 // (Ericson, Real-Time Collision Detection, 5.1.9).
 CYLPACK_HD void closest_points_of_segments(Vec3 p0, Vec3 u, double hu, Vec3 q0, Vec3 v, double hv,
