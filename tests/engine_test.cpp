@@ -15,6 +15,7 @@
 #include "contact/cylinder_plane.hpp"
 #include "io/config.hpp"
 #include "io/run_output.hpp"
+#include "model/time_step.hpp"
 
 namespace cylpack {
 namespace {
@@ -156,6 +157,91 @@ TEST(EngineFriction, SlidingFaceStopsAtCoulombDistance) {
     }
     const double expected = v0 * v0 / (2.0 * material.sliding_friction * 9.81);
     EXPECT_NEAR(travelled, expected, 0.02 * expected);
+}
+
+// ---- Head-on impact ------------------------------------------------------------------------
+// Two coaxial cylinders meet face to face at relative speed v, no gravity, no floor. The
+// contact is the model's face-face Hertz point law with R* from the face radii (R/2) and m* = m/2:
+// undamped, the rebound speed equals v and the contact lasts the Hertz time
+// 2.868 (m*^2 / (R* E*^2 v))^(1/5) (Johnson, Contact Mechanics, eq. 11.24; hertz_contact_time);
+// at mu_n = 0.3 the rebound is e v with e from the model's dimensionless collision integral
+// (restitution_coefficient), computed apart from the engine's loop.
+struct HeadOn {
+    double restitution = 0.0;
+    double contact_time = 0.0;
+};
+
+HeadOn head_on_impact(double normal_damping, double speed, double step_fraction = 1.0) {
+    SimulationSettings settings = table2_settings();
+    settings.time_step *= step_fraction;
+    settings.gravity = {};
+    settings.floor = false;
+    settings.material.normal_damping = normal_damping;
+    Simulation simulation(settings);
+    const Cylinder shape = table2_shape();
+    const double gap = 1e-4;
+    simulation.add_particle(shape, {{0.1, 0.1, 0.5}, Quat{}}, {0.0, 0.0, 0.5 * speed});
+    simulation.add_particle(shape, {{0.1, 0.1, 0.5 + shape.length + gap}, Quat{}},
+                            {0.0, 0.0, -0.5 * speed});
+    HeadOn result;
+    int touching_steps = 0;
+    for (int k = 0; k < 20000; ++k) {
+        simulation.step();
+        if (!simulation.pair_contacts().empty()) ++touching_steps;
+        else if (touching_steps > 0) break;
+    }
+    const double relative = simulation.velocities()[1].z - simulation.velocities()[0].z;
+    result.restitution = relative / speed;
+    result.contact_time = touching_steps * settings.time_step;
+    return result;
+}
+
+TEST(EngineImpact, UndampedHeadOnReboundsFullyInTheHertzTime) {
+    const double speed = 1.0;
+    const HeadOn impact = head_on_impact(0.0, speed);
+    const Cylinder shape = table2_shape();
+    const Material material = table2_settings().material;
+    const double mass = material.density * volume(shape);
+    const double expected_time =
+        hertz_contact_time(0.5 * mass, 0.5 * shape.radius, effective_youngs_modulus(material), speed);
+    EXPECT_NEAR(impact.restitution, 1.0, 0.01);
+    // Counted in whole steps: within two steps of the analytic duration.
+    EXPECT_NEAR(impact.contact_time, expected_time, 2.0 * table2_settings().time_step);
+}
+
+TEST(EngineImpact, DampedHeadOnReboundsAtTheModelsRestitution) {
+    // e is speed-independent for this damping form. At the default step a 0.3 m/s impact lasts
+    // ~19 steps; a 3 m/s one ~12, where velocity Verlet's half-step damping velocity makes e
+    // 2.6 % low, so that one is checked at a quarter step (~47 steps per contact) too.
+    const double e = restitution_coefficient(0.3);
+    EXPECT_NEAR(head_on_impact(0.3, 0.3).restitution, e, 0.01);
+    EXPECT_NEAR(head_on_impact(0.3, 3.0).restitution, e, 0.03);
+    EXPECT_NEAR(head_on_impact(0.3, 3.0, 0.25).restitution, e, 0.005);
+}
+
+// ---- Rolling friction ----------------------------------------------------------------------
+// A cylinder rolling on its band without slip: the rolling torque mu_r F_n r_c with r_c = R
+// (the band-plane point lies under the axis) opposes the spin, so
+// (I_axis + m R^2) w' = -mu_r m g R and, with I_axis = m R^2 / 2, v' = -(2/3) mu_r g.
+TEST(EngineFriction, RollingOnTheBandDeceleratesByTheRollingTorque) {
+    Simulation simulation(table2_settings());
+    const Cylinder shape = table2_shape();
+    const Material material = simulation.settings().material;
+    const double delta = static_wall_overlap(shape, material, 9.81);
+    const double v0 = 0.1;
+    // Axis along -y, rolling towards +x: w = (0, v0 / R, 0) keeps the contact point at rest.
+    const Quat lying = quat_from_axis_angle({1.0, 0.0, 0.0}, 0.5 * pi);
+    simulation.add_particle(shape, {{0.05, 0.1, shape.radius - delta}, lying}, {v0, 0.0, 0.0},
+                            {0.0, v0 / shape.radius, 0.0});
+    run_for(simulation, 0.1);  // let the contact spring settle in
+    const double t0 = simulation.time(), u0 = simulation.velocities()[0].x;
+    run_for(simulation, 1.0);
+    const double deceleration = (u0 - simulation.velocities()[0].x) / (simulation.time() - t0);
+    const double expected = (2.0 / 3.0) * material.rolling_friction * 9.81;
+    EXPECT_NEAR(deceleration, expected, 0.05 * expected);
+    // Still rolling, not sliding: the contact point is at rest.
+    EXPECT_NEAR(simulation.velocities()[0].x, simulation.angular_velocities()[0].y * shape.radius,
+                1e-3 * v0);
 }
 
 // ---- Newton's third law --------------------------------------------------------------------
