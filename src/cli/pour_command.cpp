@@ -90,20 +90,9 @@ bool resumable_override(const std::string& assignment) {
 // "key: a -> b" for every key whose value differs between two configs.
 std::string config_differences(const Config& a, const Config& b) {
     std::string out;
-    for (const KeyDescriptor& key : config_keys()) {
-        std::visit(
-            [&](const auto& field) {
-                const auto& value_a = field.read(a);
-                const auto& value_b = field.read(b);
-                if (value_a == value_b) return;
-                std::ostringstream line;
-                line.precision(17);
-                line << "\n  " << key.key << ": " << value_a << " in the checkpoint, " << value_b
-                     << " in config.toml";
-                out += line.str();
-            },
-            key.field);
-    }
+    for (const KeyDifference& d : differing_keys(a, b))
+        out += "\n  " + std::string(d.key) + ": " + d.value_a + " in the checkpoint, " + d.value_b +
+               " in config.toml";
     return out;
 }
 

@@ -685,6 +685,27 @@ std::span<const KeyDescriptor> config_keys() {
     return key_table;
 }
 
+std::vector<KeyDifference> differing_keys(const Config& a, const Config& b) {
+    std::vector<KeyDifference> out;
+    for (const KeyDescriptor& key : config_keys()) {
+        std::visit(
+            [&](const auto& field) {
+                const auto& value_a = field.read(a);
+                const auto& value_b = field.read(b);
+                if (value_a == value_b) return;
+                const auto text = [](const auto& value) {
+                    std::ostringstream line;
+                    line.precision(17);
+                    line << value;
+                    return line.str();
+                };
+                out.push_back({key.key, text(value_a), text(value_b)});
+            },
+            key.field);
+    }
+    return out;
+}
+
 const KeyDescriptor* find_config_key(std::string_view key) {
     const auto found = std::find_if(key_table.begin(), key_table.end(),
                                     [key](const KeyDescriptor& d) { return d.key == key; });

@@ -154,6 +154,13 @@ struct KeyDescriptor {
 };
 
 std::span<const KeyDescriptor> config_keys();
+
+// A key whose value differs between two configs, both values as text (%.17g for reals).
+struct KeyDifference {
+    std::string_view key;
+    std::string value_a, value_b;
+};
+std::vector<KeyDifference> differing_keys(const Config& a, const Config& b);
 const KeyDescriptor* find_config_key(std::string_view key);
 
 // Defaults <- TOML file (if given) <- `key=value` overrides in order (value as a TOML scalar; a

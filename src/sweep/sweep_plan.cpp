@@ -487,20 +487,9 @@ SweepPlan plan_sweep(const SweepSettings& settings) {
 
 std::vector<std::string> physics_differences(const Config& a, const Config& b) {
     std::vector<std::string> out;
-    for (const KeyDescriptor& key : config_keys()) {
-        if (pacing_key(key.key)) continue;
-        std::visit(
-            [&](const auto& field) {
-                const auto& value_a = field.read(a);
-                const auto& value_b = field.read(b);
-                if (value_a == value_b) return;
-                std::ostringstream line;
-                line.precision(17);
-                line << key.key << ": " << value_a << " vs " << value_b;
-                out.push_back(line.str());
-            },
-            key.field);
-    }
+    for (const KeyDifference& d : differing_keys(a, b))
+        if (!pacing_key(d.key))
+            out.push_back(std::string(d.key) + ": " + d.value_a + " vs " + d.value_b);
     return out;
 }
 
