@@ -395,6 +395,32 @@ TEST(EngineSetup, TooManyParticlesForTheFillRegionIsRefusedWithNumbers) {
     }
 }
 
+// Rods of L/D = 4 at 25 % solid fraction: their bounding spheres would fill 2.9 times the region
+// (far past the 38 % where spheres jam), so only an exact overlap test can place them. Checked
+// against a brute-force N^2 pass over all pairs at the minimum image: no pair overlaps.
+TEST(EngineSetup, ElongatedRodsAreInsertedBeyondTheirBoundingSpheresWithoutOverlap) {
+    Config config;
+    config.particles.aspect_ratio = 4.0;
+    config.particles.count = 300;
+    config.box.width_x = config.box.width_y = 0.06;
+    const Cylinder shape = particle_shape(config.particles);
+    config.box.height = 300 * volume(shape) / (0.25 * 0.06 * 0.06);
+    Simulation simulation(simulation_settings(config, choose_time_step(config)));
+    simulation.insert_particles(config);
+    ASSERT_EQ(simulation.size(), 300u);
+    const PeriodicBox& box = simulation.settings().box;
+    int overlapping = 0;
+    for (std::size_t i = 0; i < simulation.size(); ++i)
+        for (std::size_t j = i + 1; j < simulation.size(); ++j) {
+            const Vec3 xi = simulation.positions()[i];
+            const Pose image{xi + box.minimum_image(simulation.positions()[j] - xi),
+                             simulation.orientations()[j]};
+            if (collide(shape, {xi, simulation.orientations()[i]}, shape, image).touching)
+                ++overlapping;
+        }
+    EXPECT_EQ(overlapping, 0);
+}
+
 TEST(EngineSetup, UnstableUserTimeStepIsRefusedWithNumbers) {
     Config config;
     config.run.time_step = 1e-3;

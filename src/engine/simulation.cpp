@@ -179,8 +179,10 @@ void Simulation::insert_particles(const Config& config) {
                                 "one bounding diameter %.6g m",
                                 config.insertion.fill_bottom, config.box.height, 2.0 * r));
     }
-    // Bounding spheres of diameter 2r kept apart; a hash grid of edge >= 2r (each direction
-    // split into whole cells so the periodic wrap of cells is exact in x/y).
+    // No two cylinders overlap (the exact narrow phase decides wherever bounding spheres meet,
+    // so rods and disks can be placed far beyond the jamming of their bounding spheres, which
+    // for L/D = 4 already exceed the paper's 2 m box); a hash grid of edge >= 2r, each direction
+    // split into whole cells so that the periodic wrap of cells is exact in x/y.
     const double diameter = 2.0 * r;
     const int nx = std::max(1, static_cast<int>(width_x / diameter));
     const int ny = std::max(1, static_cast<int>(width_y / diameter));
@@ -190,13 +192,13 @@ void Simulation::insert_particles(const Config& config) {
     const auto cell_of = [&](int cx, int cy, int cz) -> std::vector<std::uint32_t>& {
         return cells[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx];
     };
-    std::vector<Vec3> placed;
+    std::vector<Pose> placed;
     placed.reserve(count);
     PeriodicBox box{{0.0, 0.0, 0.0}, {width_x, width_y, config.box.height}, true, true};
 
     std::mt19937_64 rng(static_cast<std::uint64_t>(config.run.seed));
-    // Random sequential addition jams near 38 % of bounding-sphere volume; this many tries per
-    // particle lets it get close before giving up with a message.
+    // Random sequential addition slows down sharply near its jamming fraction; this many tries
+    // per particle lets it get close before giving up with a message.
     constexpr std::int64_t attempts_per_particle = 20000;
     std::int64_t attempts = 0;
     for (std::size_t k = 0; k < count; ++k) {
@@ -205,6 +207,7 @@ void Simulation::insert_particles(const Config& config) {
             ++attempts;
             const Vec3 x{width_x * uniform01(rng), width_y * uniform01(rng),
                          z_low + (z_high - z_low) * uniform01(rng)};
+            const Pose pose{x, quat_from_z_to(random_unit_vector(rng))};
             const int cx = std::min(nx - 1, static_cast<int>(x.x / cell_x));
             const int cy = std::min(ny - 1, static_cast<int>(x.y / cell_y));
             const int cz = std::min(nz - 1, static_cast<int>((x.z - z_low) / cell_z));
@@ -217,8 +220,9 @@ void Simulation::insert_particles(const Config& config) {
                     for (int dx = -1; dx <= 1 && free; ++dx) {
                         const int xx = (cx + dx + nx) % nx;
                         for (std::uint32_t other : cell_of(xx, y, z)) {
-                            if (norm_squared(box.minimum_image(placed[other] - x)) <
-                                diameter * diameter) {
+                            const Pose image{x + box.minimum_image(placed[other].position - x),
+                                             placed[other].orientation};
+                            if (collide(shape, pose, shape, image).touching) {
                                 free = false;
                                 break;
                             }
@@ -228,30 +232,28 @@ void Simulation::insert_particles(const Config& config) {
             }
             if (!free) continue;
             cell_of(cx, cy, cz).push_back(static_cast<std::uint32_t>(placed.size()));
-            placed.push_back(x);
+            placed.push_back(pose);
             done = true;
         }
         if (!done) {
             const double region = width_x * width_y * (config.box.height - config.insertion.fill_bottom);
-            const double sphere = 4.0 / 3.0 * std::numbers::pi * r * r * r;
             throw SetupError(format(
                 "insertion: placed only %zu of %zu particles in the fill region %.4g x %.4g x "
                 "%.4g m (from insertion.fill_bottom = %.4g m to box.height = %.4g m) after %lld "
-                "random tries; the requested bounding spheres (radius %.4g m) would fill %.1f %% "
-                "of it, and random placement jams near 38 %%: raise box.height or lower "
-                "particles.count",
+                "random tries; the requested cylinders would fill %.1f %% of it, and random "
+                "placement of randomly oriented cylinders jams far below dense packing: raise "
+                "box.height or lower particles.count",
                 placed.size(), count, width_x, width_y,
                 config.box.height - config.insertion.fill_bottom, config.insertion.fill_bottom,
-                config.box.height, static_cast<long long>(attempts), r,
-                100.0 * static_cast<double>(count) * sphere / region));
+                config.box.height, static_cast<long long>(attempts),
+                100.0 * static_cast<double>(count) * volume(shape) / region));
         }
     }
-    // Orientation and velocity drawn after all positions, per particle in id order.
+    // Velocities drawn after all poses, per particle in id order.
     for (std::size_t k = 0; k < count; ++k) {
-        const Quat orientation = quat_from_z_to(random_unit_vector(rng));
         const Vec3 direction = random_unit_vector(rng);
         const double speed = config.insertion.initial_speed * uniform01(rng);
-        add_particle(shape, {placed[k], orientation}, speed * direction, {});
+        add_particle(shape, placed[k], speed * direction, {});
     }
 }
 

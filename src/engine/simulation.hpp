@@ -225,8 +225,9 @@ class Simulation {
                               Vec3 angular_velocity = {});
 
     // Random non-overlapping insertion of config.particles.count particles in the fill region
-    // (bounding spheres kept apart, periodic in x/y), axes uniform on the sphere, velocities of
-    // uniform random direction and speed in [0, insertion.initial_speed]. run.seed fixes it.
+    // (no two cylinders overlap, by the exact narrow phase, periodic in x/y), axes uniform on the
+    // sphere, velocities of uniform random direction and speed in [0, insertion.initial_speed].
+    // run.seed fixes it.
     // Throws SetupError with the numbers if they do not fit.
     void insert_particles(const Config& config);
 
