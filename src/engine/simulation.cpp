@@ -50,8 +50,7 @@ Vec3 random_unit_vector(std::mt19937_64& rng) {
 // material a fall from the top of the box goes deep, and run.overlap_limit must allow it.
 std::string impact_overlap_note(const TimeStepEstimate& e, const Cylinder& shape,
                                 double overlap_limit) {
-    const double smallest = std::min(2.0 * shape.radius, shape.length);
-    const double relative = e.wall_impact_overlap / smallest;
+    const double relative = e.wall_impact_overlap / smallest_dimension(shape);
     return format("; an undamped Hertz impact on the floor at %.3g m/s overlaps %.3e m = %.2f of "
                   "the smallest particle dimension (run.overlap_limit = %.2f%s)",
                   e.impact_velocity, e.wall_impact_overlap, relative, overlap_limit,
@@ -162,7 +161,7 @@ std::int64_t Simulation::add_particle(const Cylinder& shape, const Pose& pose, V
     wall_geometry_.push_back({});
     wall_force_.push_back({});
     wall_history_.push_back({});
-    smallest_dimension_ = std::min(smallest_dimension_, std::min(2.0 * shape.radius, shape.length));
+    smallest_dimension_ = std::min(smallest_dimension_, smallest_dimension(shape));
     mean_mass_ += (inertia.mass - mean_mass_) / static_cast<double>(position_.size());
     forces_ready_ = false;
     return id;

@@ -27,6 +27,9 @@ CYLPACK_HD double surface_area(Cylinder c) {
 }
 CYLPACK_HD double aspect_ratio(Cylinder c) { return c.length / (2.0 * c.radius); }
 
+// The smaller of diameter and length, m: the thickness of a disk, the width of a rod.
+CYLPACK_HD double smallest_dimension(Cylinder c) { return std::fmin(2.0 * c.radius, c.length); }
+
 // Radius of the smallest sphere about the centre that holds the cylinder.
 CYLPACK_HD double bounding_radius(Cylinder c) {
     return std::sqrt(c.radius * c.radius + 0.25 * c.length * c.length);

@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -98,11 +97,9 @@ void write_contact_frame(const std::filesystem::path& path, const Simulation& s,
         overlap.push_back(g.overlap);
         scenario.push_back(g.scenario);
     };
-    const Vec3 box = s.settings().box.size();
+    const PeriodicBox& box = s.settings().box;
     for (const PairContact& c : s.pair_contacts()) {
-        Vec3 d = s.positions()[c.j] - s.positions()[c.i];
-        d.x -= box.x * std::nearbyint(d.x / box.x);
-        d.y -= box.y * std::nearbyint(d.y / box.y);
+        const Vec3 d = box.minimum_image(s.positions()[c.j] - s.positions()[c.i]);
         add(c.i, s.ids()[c.j], s.positions()[c.i] + d, c.geometry, c.force);
     }
     for (std::size_t p = 0; p < s.size(); ++p) {
