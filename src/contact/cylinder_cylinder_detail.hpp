@@ -732,6 +732,68 @@ CYLPACK_HD Scenario scenario_of(Feature feature_i, Feature feature_j, Vec3 axis_
     return Scenario::face_band;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The label reported for a contact (contacts.csv, the scenario fractions of the paper's Fig. 7).
+//
+// The normal-cone classes above are exact: a face only where n is along the axis to 1e-9 rad.
+// They pick the contact-point formula, but as labels they would count no face-face, face-band or
+// parallel-band contact in a real packing, where no two axes are parallel to 1e-9 rad (the
+// paper's Table 1 writes |e_i . e_j| = 1 and is silent on the tolerance). The reported label
+// instead asks whether a feature lies flat on the other body within the overlap depth, over the
+// width the two bodies share:
+//  - a face of k counts as a face where its tilt from the contact plane, sin(n, a_k), times the
+//    width it can touch, min(2 R_k, the other body's width along the tilt), is at most the
+//    overlap: then the whole shared part of the face is within the overlap of the deepest point,
+//    so the face presses as a whole, not by its rim (a face-edge contact);
+//  - a band of k counts as a band where |n . a_k| times min(L_k, the other's width along a_k) is
+//    at most the overlap: its whole shared generator presses;
+//  - two bands are parallel where they also stay within one contact strip along their common
+//    length: min(L_i, L_j) |a_i x a_j| at most the width of the overlap lens of the two circles.
+// Everything else keeps its exact class. As the overlap goes to zero this is the exact rule.
+CYLPACK_HD Feature flat_feature(Feature exact, Vec3 n, Vec3 a, double radius, double length,
+                                const Cylinder& other, Vec3 other_axis, double overlap) {
+    if (exact != Feature::edge) return exact;
+    const double along = std::fabs(dot(n, a));
+    const double across = norm(cross(n, a));
+    const Vec3 in_plane = reject(a, n);
+    const double in_plane_norm = norm(in_plane);
+    if (!(in_plane_norm > 0.0)) return Feature::face;
+    const double other_width = 2.0 * support_extent(other, other_axis, in_plane / in_plane_norm);
+    if (across <= along) {
+        if (across * std::fmin(2.0 * radius, other_width) <= overlap) return Feature::face;
+    } else if (along * std::fmin(length, other_width) <= overlap) {
+        return Feature::band;
+    }
+    return Feature::edge;
+}
+
+// Full width (m) of the lens of two circles of radii r1 and r2 whose centres are r1 + r2 - depth
+// apart: the width of the strip in which two parallel bands overlap by `depth`.
+CYLPACK_HD double lens_width(double r1, double r2, double depth) {
+    const double d = r1 + r2 - depth;
+    if (depth <= 0.0) return 0.0;
+    if (d <= std::fabs(r1 - r2)) return 2.0 * std::fmin(r1, r2);
+    const double x = (d * d + r1 * r1 - r2 * r2) / (2.0 * d);
+    return 2.0 * std::sqrt(std::fmax(0.0, r1 * r1 - x * x));
+}
+
+CYLPACK_HD Scenario reported_scenario(const PairFrame& pair, Vec3 n, Feature exact_i,
+                                      Feature exact_j, double overlap) {
+    const Cylinder &ci = pair.cylinder_i, &cj = pair.cylinder_j;
+    const Feature fi =
+        flat_feature(exact_i, n, pair.axis_i, ci.radius, ci.length, cj, pair.axis_j, overlap);
+    const Feature fj =
+        flat_feature(exact_j, n, pair.axis_j, cj.radius, cj.length, ci, pair.axis_i, overlap);
+    if (fi == Feature::band && fj == Feature::band) {
+        const double misalignment = norm(cross(pair.axis_i, pair.axis_j));
+        return std::fmin(ci.length, cj.length) * misalignment <=
+                       lens_width(ci.radius, cj.radius, overlap)
+                   ? Scenario::band_band_parallel
+                   : Scenario::band_band_skewed;
+    }
+    return scenario_of(fi, fj, pair.axis_i, pair.axis_j);
+}
+
 // Support point (world) of a posed cylinder in direction u; where the support set is a face or a
 // band line, its centre.
 CYLPACK_HD Vec3 support_point(const Cylinder& c, Vec3 centre, Vec3 a, Vec3 u) {
