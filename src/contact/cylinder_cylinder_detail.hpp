@@ -18,6 +18,11 @@
 
 namespace cylpack::detail {
 
+// The smaller and the larger of two finite numbers, inline: std::fmin and std::fmax are calls into
+// libm here (their NaN rules keep GCC from using minsd/maxsd), ~6 % of a bed step's time.
+CYLPACK_HD constexpr double lesser(double a, double b) { return b < a ? b : a; }
+CYLPACK_HD constexpr double greater(double a, double b) { return a < b ? b : a; }
+
 // Angle (rad) under which a normal counts as along an axis (face) or across it (band), and two
 // axes as parallel. It only absorbs rounding, so that exactly parallel or perpendicular
 // configurations built from rotated quaternions get their intended label; a physical tilt of
@@ -99,7 +104,7 @@ struct BandCircle {
     CYLPACK_HD void derivatives(double psi, double piece, double& first, double& second) const {
         const double c = std::cos(psi), sn = std::sin(psi);
         // q >= |sin psi| > 0 except at the face valley psi = 0, pi with s = 1 (a face candidate).
-        const double q = std::fmax(std::sqrt(std::fmax(1.0 - s_squared * c * c, 0.0)), 1e-12);
+        const double q = greater(std::sqrt(greater(1.0 - s_squared * c * c, 0.0)), 1e-12);
         first = -piece * half_extent * sn + other_radius * s_squared * c * sn / q + d1 * sn - d2 * c;
         second = -piece * half_extent * c +
                  other_radius * s_squared *
@@ -143,14 +148,14 @@ CYLPACK_HD double band_circle_lower_bound(const PairFrame& pair, Vec3 band_axis,
     const double cosine = std::fabs(dot(band_axis, other_axis));
     const Vec3 half_axis = (0.5 * other.length) * w;
     const double minor = other.radius * cosine;
-    double distance = std::fmax(0.0, std::fmin(norm(d + half_axis), norm(d - half_axis)) - minor);
+    double distance = greater(0.0, lesser(norm(d + half_axis), norm(d - half_axis)) - minor);
     if (s > 1e-12) {
         const Vec3 e1 = w / s;
         const double along = std::fabs(dot(d, e1));
         const double across = norm(d - dot(d, e1) * e1);
-        const double out1 = std::fmax(along - 0.5 * other.length * s, 0.0);
-        const double out2 = std::fmax(across - other.radius, 0.0);
-        distance = std::fmin(distance, std::sqrt(out1 * out1 + out2 * out2));
+        const double out1 = greater(along - 0.5 * other.length * s, 0.0);
+        const double out2 = greater(across - other.radius, 0.0);
+        distance = lesser(distance, std::sqrt(out1 * out1 + out2 * out2));
     }
     return band_radius - distance;
 }
@@ -246,7 +251,7 @@ CYLPACK_HD bool nearest_on_ellipse_outside(double e0, double e1, double y0, doub
     if (y1 == 0.0) { x0 = e0; x1 = 0.0; return true; }
     if (y0 == 0.0) { x0 = 0.0; x1 = e1; return true; }
     const double ratio = e0 / e1, r0 = ratio * ratio, n0 = r0 * z0;
-    double lo = std::fmax(std::fmax(z1 - 1.0, n0 - r0), 0.0);
+    double lo = greater(greater(z1 - 1.0, n0 - r0), 0.0);
     double hi = std::sqrt(n0 * n0 + z1 * z1) - 1.0;
     double root = lo;
     for (int iteration = 0; iteration < 40; ++iteration) {
@@ -286,8 +291,8 @@ CYLPACK_HD bool solve_band_circle(const PairFrame& pair, Vec3 band_axis, Vec3 ot
     const double minor = other.radius * std::fabs(dot(band_axis, other_axis));
 
     // Rectangle: nearest point by clamping.
-    double p1 = std::fmin(std::fmax(0.0, d1 - half), d1 + half);
-    double p2 = std::fmin(std::fmax(0.0, d2 - major), d2 + major);
+    double p1 = lesser(greater(0.0, d1 - half), d1 + half);
+    double p2 = lesser(greater(0.0, d2 - major), d2 + major);
     if (p1 == 0.0 && p2 == 0.0) return false;
     double nearest_squared = p1 * p1 + p2 * p2;
     // Ellipses: query point -centre, reflected into the first quadrant of the semi-axis frame
@@ -306,7 +311,7 @@ CYLPACK_HD bool solve_band_circle(const PairFrame& pair, Vec3 band_axis, Vec3 ot
                 return false;
         } else {
             // Degenerate ellipse (perpendicular axes): the segment |x2| <= R_o.
-            x0 = std::fmin(std::fabs(d2), major);
+            x0 = lesser(std::fabs(d2), major);
             x1 = 0.0;
             if (c1 == 0.0 && std::fabs(d2) <= major) return false;
         }
@@ -473,7 +478,7 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
     const double r_a = circles.radius_a, r_b = circles.radius_b;
     const double scale = r_a + r_b;
     double smallest = HUGE_VAL;
-    for (int k = 0; k < count; ++k) smallest = std::fmin(smallest, samples[k].distance);
+    for (int k = 0; k < count; ++k) smallest = lesser(smallest, samples[k].distance);
     // Intervals are resolved down to distance best (the depth can only be lower at a critical
     // point within best) and, on the near branch, down to the smallest sample, since the global
     // minimum of the near distance may prove separation. A point in both bodies (overlap_proven)
@@ -508,7 +513,7 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
             const Interval interval = stack[--top];
             RimSample lo = interval.lo, hi = interval.hi;
             const double h = hi.theta - lo.theta;
-            const double limit = std::fmax(best.value > 0.0 ? best.value : 0.0, floor_limit) +
+            const double limit = greater(best.value > 0.0 ? best.value : 0.0, floor_limit) +
                                  1e-12 * scale;
             if (0.5 * (lo.distance + hi.distance - r_a * h) > limit) continue;
             const bool sign_change = (lo.slope <= 0.0 && hi.slope >= 0.0) ||
@@ -666,7 +671,7 @@ CYLPACK_HD bool rim_crossing_possible(Vec3 centre_i, Vec3 axis_i, double radius_
     if (amplitude <= 1e-9 * radius_i) return std::fabs(height) <= best + amplitude;
     const double c_lo = (-best - height) / amplitude, c_hi = (best - height) / amplitude;
     if (c_lo > 1.0 || c_hi < -1.0) return false;
-    const double phi_1 = std::acos(std::fmin(c_hi, 1.0)), phi_2 = std::acos(std::fmax(c_lo, -1.0));
+    const double phi_1 = std::acos(lesser(c_hi, 1.0)), phi_2 = std::acos(greater(c_lo, -1.0));
     const Vec3 u = w / s, v = cross(axis_i, u);
     // Pieces [middle - half, middle + half] (angles) on the arc phi in [phi_1, phi_2] and its
     // mirror image; a stack of at most one piece per level and side.
@@ -760,8 +765,8 @@ CYLPACK_HD Feature flat_feature(Feature exact, Vec3 n, Vec3 a, double radius, do
     if (!(in_plane_norm > 0.0)) return Feature::face;
     const double other_width = 2.0 * support_extent(other, other_axis, in_plane / in_plane_norm);
     if (across <= along) {
-        if (across * std::fmin(2.0 * radius, other_width) <= overlap) return Feature::face;
-    } else if (along * std::fmin(length, other_width) <= overlap) {
+        if (across * lesser(2.0 * radius, other_width) <= overlap) return Feature::face;
+    } else if (along * lesser(length, other_width) <= overlap) {
         return Feature::band;
     }
     return Feature::edge;
@@ -772,9 +777,9 @@ CYLPACK_HD Feature flat_feature(Feature exact, Vec3 n, Vec3 a, double radius, do
 CYLPACK_HD double lens_width(double r1, double r2, double depth) {
     const double d = r1 + r2 - depth;
     if (depth <= 0.0) return 0.0;
-    if (d <= std::fabs(r1 - r2)) return 2.0 * std::fmin(r1, r2);
+    if (d <= std::fabs(r1 - r2)) return 2.0 * lesser(r1, r2);
     const double x = (d * d + r1 * r1 - r2 * r2) / (2.0 * d);
-    return 2.0 * std::sqrt(std::fmax(0.0, r1 * r1 - x * x));
+    return 2.0 * std::sqrt(greater(0.0, r1 * r1 - x * x));
 }
 
 CYLPACK_HD Scenario reported_scenario(const PairFrame& pair, Vec3 n, Feature exact_i,
@@ -786,7 +791,7 @@ CYLPACK_HD Scenario reported_scenario(const PairFrame& pair, Vec3 n, Feature exa
         flat_feature(exact_j, n, pair.axis_j, cj.radius, cj.length, ci, pair.axis_i, overlap);
     if (fi == Feature::band && fj == Feature::band) {
         const double misalignment = norm(cross(pair.axis_i, pair.axis_j));
-        return std::fmin(ci.length, cj.length) * misalignment <=
+        return lesser(ci.length, cj.length) * misalignment <=
                        lens_width(ci.radius, cj.radius, overlap)
                    ? Scenario::band_band_parallel
                    : Scenario::band_band_skewed;
@@ -837,8 +842,8 @@ CYLPACK_HD Vec3 face_band_point(const Cylinder& ci, Vec3 xi, const Cylinder& cj,
     double t;
     if (half_squared >= 0.0) {
         const double half = std::sqrt(half_squared);
-        lo = std::fmax(lo, centre_t - half);
-        hi = std::fmin(hi, centre_t + half);
+        lo = greater(lo, centre_t - half);
+        hi = lesser(hi, centre_t + half);
         t = lo <= hi ? 0.5 * (lo + hi) : clamp(centre_t, -0.5 * cj.length, 0.5 * cj.length);
     } else {
         t = clamp(centre_t, -0.5 * cj.length, 0.5 * cj.length);
@@ -875,8 +880,8 @@ CYLPACK_HD bool quadratic_roots(double a, double b, double c, double& lo, double
         return true;
     }
     const double r0 = q / a, r1 = c / q;
-    lo = std::fmin(r0, r1);
-    hi = std::fmax(r0, r1);
+    lo = lesser(r0, r1);
+    hi = greater(r0, r1);
     return true;
 }
 
@@ -900,8 +905,8 @@ CYLPACK_HD bool line_in_cylinder(const SectionBody& c, Vec3 p, Vec3 u, double& l
     if (u_along != 0.0) {
         const double t0 = (-c.half_length - r_along) / u_along;
         const double t1 = (c.half_length - r_along) / u_along;
-        lo = std::fmax(lo, std::fmin(t0, t1));
-        hi = std::fmin(hi, std::fmax(t0, t1));
+        lo = greater(lo, lesser(t0, t1));
+        hi = lesser(hi, greater(t0, t1));
     } else if (std::fabs(r_along) > c.half_length) {
         return false;
     }
@@ -932,8 +937,8 @@ CYLPACK_HD bool section_extent(const SectionBody& c, Vec3 origin, Vec3 n, Vec3 e
             double t0, t1;
             if (!line_in_lateral(c, base, direction, t0, t1)) continue;
             const double xi0 = offset * a1 - t0 * a2 / g, xi1 = offset * a1 - t1 * a2 / g;
-            lo = std::fmin(lo, std::fmin(xi0, xi1));
-            hi = std::fmax(hi, std::fmax(xi0, xi1));
+            lo = lesser(lo, lesser(xi0, xi1));
+            hi = greater(hi, greater(xi0, xi1));
         }
     }
     // Extreme points of E along e1. In the plane's coordinates y, E is y^T A y + 2 b.y + c0 <= 0
@@ -954,8 +959,8 @@ CYLPACK_HD bool section_extent(const SectionBody& c, Vec3 origin, Vec3 n, Vec3 e
             for (int side = -1; side <= 1; side += 2) {
                 const double x1 = y1 + side * scale * i11, x2 = y2 + side * scale * i12;
                 if (std::fabs(along0 + a1 * x1 + a2 * x2) > c.half_length) continue;
-                lo = std::fmin(lo, x1);
-                hi = std::fmax(hi, x1);
+                lo = lesser(lo, x1);
+                hi = greater(hi, x1);
             }
         }
     }
@@ -981,45 +986,77 @@ CYLPACK_HD double common_chord(const SectionBody& ci, const SectionBody& cj, Vec
     double lo_a, hi_a, lo_b, hi_b;
     if (!line_in_cylinder(ci, p, e2, lo_a, hi_a) || !line_in_cylinder(cj, p, e2, lo_b, hi_b))
         return miss;
-    start = std::fmax(lo_a, lo_b);
-    end = std::fmin(hi_a, hi_b);
+    start = greater(lo_a, lo_b);
+    end = lesser(hi_a, hi_b);
     return end - start;
 }
 
 // End of the section's extent along e1 between outside (chord length g_out <= 0) and inside
 // (g_in > 0): the one zero of the concave chord length there, which it crosses with a nonzero
-// slope (two boundaries crossing) unless they touch. Regula falsi with the Anderson-Bjorck
-// scaling of the end kept twice (Galdino 2011 compares it with Illinois) converges superlinearly
-// to it; the result is good to `tolerance` (m), so the end moves continuously with the poses to
-// that resolution.
+// slope (two boundaries crossing, g linear in xi) or as a square root (one section's boundary
+// tangent to the line, xi - xi_0 quadratic in g). Brent's method (Brent 1973, ch. 4): inverse
+// quadratic interpolation of xi as a function of g is exact to second order for both shapes, and
+// bisection steps keep the bracket shrinking where a line misses a body by rounding (g_out is
+// returned there). Good to `tolerance` (m), so the end moves continuously with the poses to that
+// resolution. (Regula falsi with Anderson-Bjorck scaling took 16 steps on average on a settled
+// bed, 8 % of the calls hitting its cap of 40.)
 CYLPACK_HD double section_end(const SectionBody& ci, const SectionBody& cj, Vec3 origin, Vec3 e1,
                               Vec3 e2, double outside, double g_out, double inside, double g_in,
                               double tolerance) {
-    int kept = 0;  // which end the last step kept: -1 outside, +1 inside
-    for (int k = 0; k < 40 && std::fabs(inside - outside) > tolerance; ++k) {
-        const double x = (outside * g_in - inside * g_out) / (g_in - g_out);
-        double start, end;
-        const double g = common_chord(ci, cj, origin, e1, e2, x, g_out, start, end);
-        if (g == 0.0) return x;
-        if (g > 0.0) {
-            if (kept == 1) {
-                const double m = 1.0 - g / g_in;
-                g_out *= m > 0.0 ? m : 0.5;
-            }
-            inside = x;
-            g_in = g;
-            kept = 1;
-        } else {
-            if (kept == -1) {
-                const double m = 1.0 - g / g_out;
-                g_in *= m > 0.0 ? m : 0.5;
-            }
-            outside = x;
-            g_out = g;
-            kept = -1;
+    const double miss = g_out;
+    // b: the latest estimate; c: the last point with the other sign; a: the previous b.
+    double a = outside, fa = g_out, b = inside, fb = g_in;
+    double c = a, fc = fa, step = b - a, previous_step = step;
+    for (int k = 0; k < 60; ++k) {
+        if ((fb > 0.0) == (fc > 0.0)) {
+            c = a;
+            fc = fa;
+            step = previous_step = b - a;
         }
+        if (std::fabs(fc) < std::fabs(fb)) {
+            a = b;
+            b = c;
+            c = a;
+            fa = fb;
+            fb = fc;
+            fc = fa;
+        }
+        const double limit = 0.5 * tolerance, half = 0.5 * (c - b);
+        if (std::fabs(half) <= limit || fb == 0.0) break;
+        if (std::fabs(previous_step) >= limit && std::fabs(fa) > std::fabs(fb)) {
+            // Secant (two points) or inverse quadratic interpolation (three), accepted only well
+            // inside the bracket and shrinking faster than bisection would.
+            const double s = fb / fa;
+            double p, q;
+            if (a == c) {
+                p = 2.0 * half * s;
+                q = 1.0 - s;
+            } else {
+                const double qa = fa / fc, r = fb / fc;
+                p = s * (2.0 * half * qa * (qa - r) - (b - a) * (r - 1.0));
+                q = (qa - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if (p > 0.0) {
+                q = -q;
+            } else {
+                p = -p;
+            }
+            if (2.0 * p < lesser(3.0 * half * q - std::fabs(limit * q), std::fabs(previous_step * q))) {
+                previous_step = step;
+                step = p / q;
+            } else {
+                step = previous_step = half;
+            }
+        } else {
+            step = previous_step = half;
+        }
+        a = b;
+        fa = fb;
+        b += std::fabs(step) > limit ? step : std::copysign(limit, half);
+        double start, end;
+        fb = common_chord(ci, cj, origin, e1, e2, b, miss, start, end);
     }
-    return 0.5 * (inside + outside);
+    return b;
 }
 
 // Area centroid of the intersection of the sections of ci and cj by the plane through origin
@@ -1041,10 +1078,10 @@ CYLPACK_HD bool section_centroid(const SectionBody& ci, const SectionBody& cj, V
     if (!section_extent(ci, origin, n, e1, e2, lo_i, hi_i) ||
         !section_extent(cj, origin, n, e1, e2, lo_j, hi_j))
         return false;
-    double lo = std::fmax(lo_i, lo_j), hi = std::fmin(hi_i, hi_j);
+    double lo = greater(lo_i, lo_j), hi = lesser(hi_i, hi_j);
     if (!(hi > lo)) return false;
     {
-        const double span = hi - lo, tolerance = 1e-10 * span;
+        const double span = hi - lo, tolerance = 1e-5 * span;
         const double miss = -span;  // a line missing a body at an end, by rounding
         double start, end;
         double inside = clamp(dot(seed - origin, e1), lo, hi);
