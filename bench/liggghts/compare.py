@@ -195,9 +195,10 @@ def run_timed(command, cwd, log):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--count", type=int, default=1000)
-    parser.add_argument("--time", type=float, default=1.5, help="simulated time, s")
-    parser.add_argument("--height", type=float, default=None,
-                        help="fill height, m (default: the paper's 2 m scaled by N / 10000)")
+    parser.add_argument("--time", type=float, default=2.5, help="simulated time, s")
+    parser.add_argument("--height", type=float, default=2.0,
+                        help="fill height, m (default: the paper's 2 m; the width keeps the paper's "
+                             "particles per floor area, so this keeps its fill fraction too)")
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "out"))
@@ -209,7 +210,7 @@ def main():
     # The paper's bed (0.2 x 0.2 m for 10,000) at the same areal number density.
     width = 0.2 * math.sqrt(args.count / 10000.0)
     width = max(width, 4.0 * DP)
-    height = args.height or max(0.3, 2.0 * args.count / 10000.0)
+    height = args.height
     volume = math.pi * DP ** 3 / 4.0
     os.makedirs(args.out, exist_ok=True)
     results = []
