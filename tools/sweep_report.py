@@ -112,7 +112,8 @@ def ld_legend_note(sweep):
 
 
 def fig04a(sweep, ax_out):
-    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    # The paper's inset as a panel beside the curve: an overlaid inset hid the curve's points.
+    fig, (ax, inset) = plt.subplots(1, 2, figsize=(9.0, 4.6), gridspec_kw={"width_ratios": [3, 1.2]})
     errorbar(ax, sweep, "packing.packing_density", ld_legend_note(sweep), fmt="o-", color="C0")
     for (label, value), style in zip(zou_yu_1996.SPHERE_PACKING, (":", "--")):
         ax.axhline(value, ls=style, color="grey", lw=1, label=label)
@@ -123,13 +124,17 @@ def fig04a(sweep, ax_out):
     near = [(x, y, e) for x, y, e in zip(sweep.ratios, sweep.column("packing.packing_density"),
                                          sweep.column("packing.packing_density", "std"))
             if 0.8 <= x <= 1.3 and not math.isnan(y)]
-    if len(near) >= 2:
-        inset = ax.inset_axes([0.62, 0.58, 0.35, 0.36])
+    if near:
         xs, ys, es = zip(*near)
         inset.errorbar(xs, ys, yerr=[0 if math.isnan(e) else e for e in es], fmt="o-",
                        capsize=2, ms=3, color="C0")
-        inset.set_title("near L/D = 1", fontsize=7)
-        inset.tick_params(labelsize=6)
+        inset.set_xlim(0.78, 1.32)
+    else:
+        inset.text(0.5, 0.5, "no L/D in 0.8-1.3", ha="center", va="center",
+                   transform=inset.transAxes, fontsize=8)
+    inset.set_title("near L/D = 1 (the paper's inset)", fontsize=8)
+    inset.set_xlabel("L/D (-)", fontsize=8)
+    inset.tick_params(labelsize=7)
     return save(fig, ax_out, "fig04a_packing_density.png")
 
 
@@ -368,7 +373,7 @@ def save(fig, out, name):
 
 
 CAPTIONS = {
-    "fig04a": "Packing density in the slab 2 d_p .. H_max - 2 d_p vs L/D; inset: L/D 0.8-1.3 (the "
+    "fig04a": "Packing density in the slab 2 d_p .. H_max - 2 d_p vs L/D; right panel: L/D 0.8-1.3 (the "
               "paper's maxima near 0.625-0.875 and 1.25, cusp at 1.0). Grey lines: spheres.",
     "fig04b": "Porosity vs sphericity, disks and rods apart, against the Zou & Yu (1996) loose "
               "packing correlations (constants unverified, see data/zou_yu_1996.py).",
