@@ -235,14 +235,16 @@ def main():
                 header = f.readline().strip().split(",")
                 for line in f:
                     zs.append(float(line.split(",")[header.index("z")]))
-            results.append(("cylpack (exact cylinders)", wall, s["steps"], len(zs),
-                            centre_density(zs, width, 1, volume)))
+            rho = centre_density(zs, width, 1, volume)
+            results.append(("cylpack (exact cylinders)", wall, s["steps"], len(zs), rho, rho))
         else:
             print("cylpack failed, see", os.path.join(args.out, "cylpack.log"))
 
     runs = []
     if "spheres" in wanted:
-        runs.append(("spheres", "LIGGGHTS spheres (same volume)", None, DP / 2.0, 1))
+        # Same volume as the cylinder (pi d_p^3 / 4): d = (3/2)^(1/3) d_p, not d_p.
+        runs.append(("spheres", "LIGGGHTS spheres (same volume)", None,
+                     0.5 * DP * 1.5 ** (1.0 / 3.0), 1))
     for layers, key in ((2, "ms2"), (4, "ms4")):
         if key in wanted:
             runs.append((key, "LIGGGHTS multisphere, %d layers" % layers, layers, None, None))
@@ -250,7 +252,7 @@ def main():
         d = os.path.join(args.out, key)
         shutil.rmtree(d, ignore_errors=True)
         os.makedirs(d)
-        template, density = None, DENSITY
+        template, density, solid = None, DENSITY, volume
         if layers:
             spheres = glued_cylinder(layers)
             template = os.path.join(d, "cylinder_%d.txt" % layers)
@@ -258,7 +260,8 @@ def main():
                 for x, y, z, r in spheres:
                     f.write("%.9g %.9g %.9g %.9g\n" % (x, y, z, r))
             # Same mass as the cylinder: LIGGGHTS takes the clump's (Monte Carlo) union volume.
-            density = DENSITY * volume / union_volume(spheres)
+            solid = union_volume(spheres)  # a clump fills its union, not the cylinder
+            density = DENSITY * volume / solid
             sphere_radius, per_body = spheres[0][3], len(spheres)
         text, dt, steps = liggghts_input("spheres" if not layers else "multisphere", args.count,
                                          width, height, args.time, template, sphere_radius,
@@ -278,21 +281,27 @@ def main():
             print(label, "failed, see", os.path.join(d, "stdout.txt"))
             continue
         zs = read_dump_z(os.path.join(d, dumps[-1]))
+        # Envelope: each body counted as the cylinder it stands for (V_p); solid: its own volume
+        # (a clump's union of spheres, 0.59 V_p for 2 layers, 0.51 for 4). An envelope density
+        # above 0.74 means clumps nest into each other's scallops.
         results.append((label, wall, steps, args.count,
-                        centre_density(zs, width, per_body, volume)))
+                        centre_density(zs, width, per_body, volume),
+                        centre_density(zs, width, per_body, solid)))
 
     print("N = %d, simulated %.3g s, box %.4g x %.4g m, fill height %.3g m, %d thread(s)"
           % (args.count, args.time, width, width, height, args.threads))
-    print("%-34s %10s %10s %14s %9s   %s" % ("run", "wall s", "steps", "particle-st/s",
-                                               "density", "ratios to cylpack (wall, p-s/s, density)"))
+    print("%-34s %10s %10s %14s %9s %9s   %s" % (
+        "run", "wall s", "steps", "particle-st/s", "envelope", "solid",
+        "ratios to cylpack (wall, p-s/s, envelope density)"))
     base = results[0] if results and results[0][0].startswith("cylpack") else None
-    for label, wall, steps, n, density in results:
+    for label, wall, steps, n, envelope, solid in results:
         rate = n * steps / wall
         ratio = ""
-        if base and base is not None:
+        if base is not None:
             base_rate = base[3] * base[2] / base[1]
-            ratio = "%.3g  %.3g  %.3g" % (wall / base[1], rate / base_rate, density / base[4])
-        print("%-34s %10.2f %10d %14.4g %9.4f   %s" % (label, wall, steps, rate, density, ratio))
+            ratio = "%.3g  %.3g  %.3g" % (wall / base[1], rate / base_rate, envelope / base[4])
+        print("%-34s %10.2f %10d %14.4g %9.4f %9.4f   %s" % (label, wall, steps, rate, envelope,
+                                                          solid, ratio))
     return 0
 
 
