@@ -165,13 +165,15 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
     result.normal = n;
     const Feature feature_i = feature_of(n, axis_i);
     const Feature feature_j = feature_of(n, axis_j);
-    // The exact class picks the contact-point formula; the reported label is overlap-relative
-    // (reported_scenario).
-    const Scenario exact = scenario_of(feature_i, feature_j, axis_i, axis_j);
-    result.scenario = reported_scenario(pair, n, feature_i, feature_j, best.value);
-
     const Vec3 x_i = pose_i.position, x_j = pose_j.position;
     const double overlap = best.value;
+    // The exact class picks the contact-point formula; the reported label is overlap-relative
+    // (reported_scenario).
+    const Scenario exact =
+        scenario_of(feature_i, feature_j,
+                    feature_i == Feature::band && feature_j == Feature::band &&
+                        norm(cross(axis_i, axis_j)) <= feature_angle_tolerance);
+    result.scenario = reported_scenario(pair, n, feature_i, feature_j, overlap);
     switch (exact) {
         case Scenario::face_face: {
             // Lens of the two face disks, at mid-depth between the faces.

@@ -724,13 +724,12 @@ CYLPACK_HD Feature feature_of(Vec3 n, Vec3 a) {
     return Feature::edge;
 }
 
-CYLPACK_HD Scenario scenario_of(Feature feature_i, Feature feature_j, Vec3 axis_i, Vec3 axis_j) {
+// The scenario of a pair of features; parallel_axes decides band-band (read only there).
+CYLPACK_HD Scenario scenario_of(Feature feature_i, Feature feature_j, bool parallel_axes) {
     if (feature_i == Feature::face && feature_j == Feature::face) return Scenario::face_face;
     if (feature_i == Feature::edge && feature_j == Feature::edge) return Scenario::edge_edge;
     if (feature_i == Feature::band && feature_j == Feature::band)
-        return norm(cross(axis_i, axis_j)) <= feature_angle_tolerance
-                   ? Scenario::band_band_parallel
-                   : Scenario::band_band_skewed;
+        return parallel_axes ? Scenario::band_band_parallel : Scenario::band_band_skewed;
     if (feature_i == Feature::edge || feature_j == Feature::edge)
         return (feature_i == Feature::face || feature_j == Feature::face) ? Scenario::face_edge
                                                                          : Scenario::band_edge;
@@ -789,14 +788,10 @@ CYLPACK_HD Scenario reported_scenario(const PairFrame& pair, Vec3 n, Feature exa
         flat_feature(exact_i, n, pair.axis_i, ci.radius, ci.length, cj, pair.axis_j, overlap);
     const Feature fj =
         flat_feature(exact_j, n, pair.axis_j, cj.radius, cj.length, ci, pair.axis_i, overlap);
-    if (fi == Feature::band && fj == Feature::band) {
-        const double misalignment = norm(cross(pair.axis_i, pair.axis_j));
-        return lesser(ci.length, cj.length) * misalignment <=
-                       lens_width(ci.radius, cj.radius, overlap)
-                   ? Scenario::band_band_parallel
-                   : Scenario::band_band_skewed;
-    }
-    return scenario_of(fi, fj, pair.axis_i, pair.axis_j);
+    const bool parallel = fi == Feature::band && fj == Feature::band &&
+                          lesser(ci.length, cj.length) * norm(cross(pair.axis_i, pair.axis_j)) <=
+                              lens_width(ci.radius, cj.radius, overlap);
+    return scenario_of(fi, fj, parallel);
 }
 
 // Support point (world) of a posed cylinder in direction u; where the support set is a face or a
