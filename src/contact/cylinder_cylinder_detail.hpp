@@ -986,72 +986,81 @@ CYLPACK_HD double common_chord(const SectionBody& ci, const SectionBody& cj, Vec
     return end - start;
 }
 
-// End of the section's extent along e1 between outside (chord length g_out <= 0) and inside
-// (g_in > 0): the one zero of the concave chord length there, which it crosses with a nonzero
-// slope (two boundaries crossing, g linear in xi) or as a square root (one section's boundary
-// tangent to the line, xi - xi_0 quadratic in g). Brent's method (Brent 1973, ch. 4): inverse
-// quadratic interpolation of xi as a function of g is exact to second order for both shapes, and
-// bisection steps keep the bracket shrinking where a line misses a body by rounding (g_out is
-// returned there). Good to `tolerance` (m), so the end moves continuously with the poses to that
-// resolution. (Regula falsi with Anderson-Bjorck scaling took 16 steps on average on a settled
-// bed, 8 % of the calls hitting its cap of 40.)
+// End of the section's extent along e1 between outside (chord length g_out <= 0; -HUGE_VAL where
+// that line misses a body) and inside (g_in > 0): the one zero of the common chord length g there.
+// g = min(ends) - max(starts) is concave wherever both lines hit both sections (each section's
+// chord ends are a concave and a convex function of xi), and negative values are the gap between
+// the two chords. Concavity makes a secant through two points on one side of the zero a proven
+// bound from outside (the function lies below it beyond them), so the bracket [lower, upper] holds
+// the zero at every step. An end is usually a corner of the section, where two boundaries cross and
+// g is linear on the outside up to the zero: there the secant through the outside end and a point
+// 1 % in lands on the zero, and one evaluation just past it closes the bracket. Where the outside
+// piece is curved (a rim's ellipse against the other body), inverse quadratic interpolation
+// through the last two outside points and the latest inside one; bisection where neither advances.
+// (Brent's method took 11.5 chords per end on the settled default bed, bisecting down from the
+// inside because the steep outside piece and the nearly flat inside one put every interpolation
+// next to the inside point; this takes 3.4.) Good to `tolerance` (m), so the end moves continuously
+// with the poses to that resolution.
 CYLPACK_HD double section_end(const SectionBody& ci, const SectionBody& cj, Vec3 origin, Vec3 e1,
                               Vec3 e2, double outside, double g_out, double inside, double g_in,
                               double tolerance) {
-    const double miss = g_out;
-    // b: the latest estimate; c: the last point with the other sign; a: the previous b.
-    double a = outside, fa = g_out, b = inside, fb = g_in;
-    double c = a, fc = fa, step = b - a, previous_step = step;
+    // t in [0, 1] from outside to inside. Evaluated points: the latest outside one (o, g_o; "real"
+    // where its line hit both bodies) and the one before it (o2), the latest inside one (i) and
+    // the one before it (i2).
+    const double span = inside - outside;
+    const double tol = tolerance / std::fabs(span);
+    double o = 0.0, g_o = g_out, o2 = 0.0, g_o2 = 0.0;
+    double i = 1.0, g_i = g_in, i2 = 0.0, g_i2 = 0.0;
+    bool o_real = g_out > -HUGE_VAL, have_o2 = false, have_i2 = false;
+    double lower = 0.0, upper = 1.0;
+    int outside_run = 0;        // consecutive evaluations that landed outside
+    bool bound_missed = false;  // the last step, just past the secant bound, landed outside
     for (int k = 0; k < 60; ++k) {
-        if ((fb > 0.0) == (fc > 0.0)) {
-            c = a;
-            fc = fa;
-            step = previous_step = b - a;
-        }
-        if (std::fabs(fc) < std::fabs(fb)) {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        const double limit = 0.5 * tolerance, half = 0.5 * (c - b);
-        if (std::fabs(half) <= limit || fb == 0.0) break;
-        if (std::fabs(previous_step) >= limit && std::fabs(fa) > std::fabs(fb)) {
-            // Secant (two points) or inverse quadratic interpolation (three), accepted only well
-            // inside the bracket and shrinking faster than bisection would.
-            const double s = fb / fa;
-            double p, q;
-            if (a == c) {
-                p = 2.0 * half * s;
-                q = 1.0 - s;
-            } else {
-                const double qa = fa / fc, r = fb / fc;
-                p = s * (2.0 * half * qa * (qa - r) - (b - a) * (r - 1.0));
-                q = (qa - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if (p > 0.0) {
-                q = -q;
-            } else {
-                p = -p;
-            }
-            if (2.0 * p < lesser(3.0 * half * q - std::fabs(limit * q), std::fabs(previous_step * q))) {
-                previous_step = step;
-                step = p / q;
-            } else {
-                step = previous_step = half;
-            }
+        if (have_o2 && g_o > g_o2) lower = greater(lower, o - g_o * (o - o2) / (g_o - g_o2));
+        if (have_i2 && g_i2 > g_i) lower = greater(lower, i - g_i * (i2 - i) / (g_i2 - g_i));
+        lower = lesser(lower, upper);
+        if (upper - lower <= tol) break;
+        const bool stalled = outside_run >= 4;
+        bool bound_step = false;
+        double t;
+        if (k == 0 && o_real) {
+            t = 0.01;
+        } else if (lower > o && !bound_missed && !stalled) {
+            t = lesser(lower + 0.5 * tol, 0.5 * (lower + upper));
+            bound_step = true;
+        } else if (have_o2 && !stalled) {
+            t = o2 * (g_o * g_i) / ((g_o2 - g_o) * (g_o2 - g_i)) +
+                o * (g_o2 * g_i) / ((g_o - g_o2) * (g_o - g_i)) +
+                i * (g_o2 * g_o) / ((g_i - g_o2) * (g_i - g_o));
+            if (!(t > lower + 0.5 * tol && t < upper - 0.5 * tol)) t = 0.5 * (lower + upper);
         } else {
-            step = previous_step = half;
+            t = 0.5 * (lower + upper);
         }
-        a = b;
-        fa = fb;
-        b += std::fabs(step) > limit ? step : std::copysign(limit, half);
         double start, end;
-        fb = common_chord(ci, cj, origin, e1, e2, b, miss, start, end);
+        const double g =
+            common_chord(ci, cj, origin, e1, e2, outside + t * span, -HUGE_VAL, start, end);
+        bound_missed = bound_step && !(g > 0.0);
+        if (g > 0.0) {
+            i2 = i;
+            g_i2 = g_i;
+            have_i2 = true;
+            i = t;
+            g_i = g;
+            upper = t;
+            outside_run = 0;
+        } else {
+            const bool real = g > -HUGE_VAL;
+            have_o2 = real && o_real;
+            o2 = o;
+            g_o2 = g_o;
+            o = t;
+            g_o = g;
+            o_real = real;
+            lower = greater(lower, t);
+            ++outside_run;
+        }
     }
-    return b;
+    return outside + 0.5 * (lower + upper) * span;
 }
 
 // Area centroid of the intersection of the sections of ci and cj by the plane through origin
@@ -1077,21 +1086,20 @@ CYLPACK_HD bool section_centroid(const SectionBody& ci, const SectionBody& cj, V
     if (!(hi > lo)) return false;
     {
         const double span = hi - lo, tolerance = 1e-5 * span;
-        const double miss = -span;  // a line missing a body at an end, by rounding
-        double start, end;
+        double start, end;  // -HUGE_VAL: a line missing a body (at an end, by rounding)
         double inside = clamp(dot(seed - origin, e1), lo, hi);
-        double g_in = common_chord(ci, cj, origin, e1, e2, inside, miss, start, end);
+        double g_in = common_chord(ci, cj, origin, e1, e2, inside, -HUGE_VAL, start, end);
         if (!(g_in > 0.0)) {
             inside = 0.5 * (lo + hi);
-            g_in = common_chord(ci, cj, origin, e1, e2, inside, miss, start, end);
+            g_in = common_chord(ci, cj, origin, e1, e2, inside, -HUGE_VAL, start, end);
         }
         if (g_in > 0.0) {
             // The ends are tried 1e-9 of the span inside: exactly at an extreme point of a
             // section the line misses it by rounding. A chord there means the end is within that
             // of the common extent's, which is kept (a jump of at most 1e-9 of the span).
             const double nudge = 1e-9 * span, near_lo = lo + nudge, near_hi = hi - nudge;
-            const double g_lo = common_chord(ci, cj, origin, e1, e2, near_lo, miss, start, end);
-            const double g_hi = common_chord(ci, cj, origin, e1, e2, near_hi, miss, start, end);
+            const double g_lo = common_chord(ci, cj, origin, e1, e2, near_lo, -HUGE_VAL, start, end);
+            const double g_hi = common_chord(ci, cj, origin, e1, e2, near_hi, -HUGE_VAL, start, end);
             const double new_lo =
                 g_lo < 0.0 && near_lo < inside
                     ? section_end(ci, cj, origin, e1, e2, near_lo, g_lo, inside, g_in, tolerance)
