@@ -363,8 +363,7 @@ CYLPACK_HD bool solve_band_circle(const PairFrame& pair, Vec3 band_axis, Vec3 ot
 struct RimSample {
     double theta, c, sn;  // angle and its cosine and sine
     double distance, slope, rho;
-    double slope_derivative;  // computed only where an interval needs it (has_derivative)
-    bool has_derivative;
+    double slope_derivative;
 };
 
 struct RimPairCircles {
@@ -390,10 +389,12 @@ struct RimPairCircles {
         return p;
     }
 
-    CYLPACK_HD RimSample sample(double theta, double c, double sn, bool with_derivative) const {
+    // With the slope's derivative always: most intervals that survive the distance bound need it
+    // at both ends, and computing it apart would repeat the point (it did, for half the samples).
+    CYLPACK_HD RimSample sample(double theta, double c, double sn) const {
         const Point p = point(c, sn);
-        RimSample s{theta, c, sn, norm(p.gap), dot(p.gap, p.tangent), p.rho, 0.0, with_derivative};
-        if (with_derivative && p.rho > 1e-15 * radius_b) {
+        RimSample s{theta, c, sn, norm(p.gap), dot(p.gap, p.tangent), p.rho, 0.0};
+        if (p.rho > 1e-15 * radius_b) {
             const Vec3 tangent_plane = p.tangent - dot(p.tangent, axis_b) * axis_b;
             const Vec3 d_radial =
                 (tangent_plane - dot(p.radial_b, tangent_plane) * p.radial_b) / p.rho;
@@ -403,10 +404,7 @@ struct RimPairCircles {
         return s;
     }
     CYLPACK_HD RimSample sample(double theta) const {
-        return sample(theta, std::cos(theta), std::sin(theta), true);
-    }
-    CYLPACK_HD void complete(RimSample& s) const {
-        if (!s.has_derivative) s = sample(s.theta, s.c, s.sn, true);
+        return sample(theta, std::cos(theta), std::sin(theta));
     }
 };
 
@@ -467,7 +465,7 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
                 c = quarter == 0 ? 1.0 : quarter == 2 ? -1.0 : 0.0;
                 sn = quarter == 1 ? 1.0 : quarter == 3 ? -1.0 : 0.0;
             }
-            samples[k] = circles.sample(k * spacing, c, sn, false);
+            samples[k] = circles.sample(k * spacing, c, sn);
             const double next_c = c * cos_step - sn * sin_step;
             sn = sn * cos_step + c * sin_step;
             c = next_c;
@@ -511,7 +509,7 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
         stack[top++] = {samples[k], samples[k + 1], 0};
         while (top > 0) {
             const Interval interval = stack[--top];
-            RimSample lo = interval.lo, hi = interval.hi;
+            const RimSample &lo = interval.lo, &hi = interval.hi;
             const double h = hi.theta - lo.theta;
             const double limit = greater(best.value > 0.0 ? best.value : 0.0, floor_limit) +
                                  1e-12 * scale;
@@ -523,8 +521,6 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
                 const double distance_max = 0.5 * (lo.distance + hi.distance + r_a * h);
                 const double m1 = r_a * r_a * (1.0 + r_b / rho_min) + r_a * distance_max;
                 if (!sign_change && std::fabs(lo.slope) + std::fabs(hi.slope) > m1 * h) continue;
-                circles.complete(lo);
-                circles.complete(hi);
                 const double ratio = r_a / rho_min;
                 const double m2 = r_a * offset_in_plane + r_b * r_a * (1.0 + 6.0 * ratio * (1.0 + ratio));
                 // Second order: G stays off zero on each half if its Taylor line from that end,
@@ -563,8 +559,12 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
                 continue;
             }
             --budget;
-            const double mid = 0.5 * (lo.theta + hi.theta);
-            const RimSample middle = circles.sample(mid, std::cos(mid), std::sin(mid), false);
+            // The middle angle's cosine and sine without a call into libm: the sum of the ends'
+            // unit vectors, normalised, points half-way between them (h <= 2 pi / rim_samples).
+            const double sum_c = lo.c + hi.c, sum_sn = lo.sn + hi.sn;
+            const double inverse = 1.0 / std::sqrt(sum_c * sum_c + sum_sn * sum_sn);
+            const RimSample middle = circles.sample(0.5 * (lo.theta + hi.theta), sum_c * inverse,
+                                                    sum_sn * inverse);
             stack[top++] = {middle, hi, interval.halvings + 1};
             stack[top++] = {lo, middle, interval.halvings + 1};
         }
@@ -649,11 +649,13 @@ CYLPACK_HD bool overlap_witness_or_separation(const PairFrame& pair, BestDirecti
 // circle, and this distance is 1-Lipschitz in the point. Parametrise circle i as
 // c_i + R_i (cos phi u + sin phi v), u along the part of a_j across a_i; its height over the plane
 // of rim j is h + R_i s cos phi (s = |a_i x a_j|), within best of the plane on at most two arcs
-// cos phi in [(-best - h) / (R_i s), (best - h) / (R_i s)]. Along a piece of such an arc of length
-// 2 l about its middle point P_m, the distance to circle j stays within l of that at P_m, so a
-// piece whose middle is further than best + l from circle j holds no such P_i; the others are
-// halved a few times (rim_crossing_levels) before the pair is given up as possible. Returns false
-// when no piece can come within best of circle j: the pair is then ruled out.
+// cos phi in [(-best - h) / (R_i s), (best - h) / (R_i s)]. Every point of a piece of such an arc
+// lies within the chord R_i |e - m| of its middle point P_m (e, m the unit vectors (cos, sin) of
+// an end and of the middle), so a piece whose middle is further than best + that chord from
+// circle j holds no such P_i; the others are halved a few times (rim_crossing_levels) before the
+// pair is given up as possible. Pieces are kept as the unit vectors of their ends, the middle of
+// one being their normalised sum, so that no angle (acos, cos, sin) is ever computed. Returns
+// false when no piece can come within best of circle j: the pair is then ruled out.
 inline constexpr int rim_crossing_levels = 4;
 
 CYLPACK_HD bool rim_crossing_possible(Vec3 centre_i, Vec3 axis_i, double radius_i, Vec3 centre_j,
@@ -671,31 +673,43 @@ CYLPACK_HD bool rim_crossing_possible(Vec3 centre_i, Vec3 axis_i, double radius_
     if (amplitude <= 1e-9 * radius_i) return std::fabs(height) <= best + amplitude;
     const double c_lo = (-best - height) / amplitude, c_hi = (best - height) / amplitude;
     if (c_lo > 1.0 || c_hi < -1.0) return false;
-    const double phi_1 = std::acos(lesser(c_hi, 1.0)), phi_2 = std::acos(greater(c_lo, -1.0));
+    // The arc phi in [phi_1, phi_2] (0 <= phi_1 <= phi_2 <= pi), its ends as (cos, sin).
+    const double cos_1 = lesser(c_hi, 1.0), cos_2 = greater(c_lo, -1.0);
+    const double sin_1 = std::sqrt(greater(0.0, 1.0 - cos_1 * cos_1));
+    const double sin_2 = std::sqrt(greater(0.0, 1.0 - cos_2 * cos_2));
     const Vec3 u = w / s, v = cross(axis_i, u);
-    // Pieces [middle - half, middle + half] (angles) on the arc phi in [phi_1, phi_2] and its
-    // mirror image; a stack of at most one piece per level and side.
+    // Pieces between the unit vectors (c0, s0) and (c1, s1), at most pi apart; a stack of at most
+    // one piece per level and side. The mirror image (sin -> -sin) is the other arc.
     struct Piece {
-        double middle, half;
+        double c0, s0, c1, s1;
+        double side;  // +1 for the arc with sin phi >= 0, -1 for its mirror image
         int level;
     };
     Piece stack[2 * (rim_crossing_levels + 1)];
     int top = 0;
-    stack[top++] = {0.5 * (phi_1 + phi_2), 0.5 * (phi_2 - phi_1), 0};
-    stack[top++] = {-0.5 * (phi_1 + phi_2), 0.5 * (phi_2 - phi_1), 0};
+    stack[top++] = {cos_1, sin_1, cos_2, sin_2, 1.0, 0};
+    stack[top++] = {cos_1, -sin_1, cos_2, -sin_2, -1.0, 0};
     while (top > 0) {
         const Piece piece = stack[--top];
-        const Vec3 r = centre_from_j +
-                       radius_i * (std::cos(piece.middle) * u + std::sin(piece.middle) * v);
+        double cm = piece.c0 + piece.c1, sm = piece.s0 + piece.s1;
+        const double length = std::sqrt(cm * cm + sm * sm);
+        if (length > 1e-300) {
+            cm /= length;
+            sm /= length;
+        } else {  // ends opposite (phi from 0 to pi): the middle is phi = +-pi/2
+            cm = 0.0;
+            sm = piece.side;
+        }
+        const Vec3 r = centre_from_j + radius_i * (cm * u + sm * v);
         const double z = dot(r, axis_j);
         const double rho = norm(r - z * axis_j);
         const double gap = std::sqrt(z * z + (rho - radius_j) * (rho - radius_j));
-        const double reach = radius_i * piece.half;  // arc length either side of the middle
+        const double dc = piece.c0 - cm, ds = piece.s0 - sm;
+        const double reach = radius_i * std::sqrt(dc * dc + ds * ds);  // chord to either end
         if (gap - reach > best) continue;
         if (gap <= best || piece.level == rim_crossing_levels) return true;
-        const double quarter = 0.5 * piece.half;
-        stack[top++] = {piece.middle + quarter, quarter, piece.level + 1};
-        stack[top++] = {piece.middle - quarter, quarter, piece.level + 1};
+        stack[top++] = {cm, sm, piece.c1, piece.s1, piece.side, piece.level + 1};
+        stack[top++] = {piece.c0, piece.s0, cm, sm, piece.side, piece.level + 1};
     }
     return false;
 }
