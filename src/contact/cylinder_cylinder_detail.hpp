@@ -907,21 +907,6 @@ CYLPACK_HD bool line_in_lateral(const SectionBody& c, Vec3 p, Vec3 u, double& lo
     return constant <= 0.0;
 }
 
-// The interval of t for which p + t u (u unit) lies in the solid cylinder; false where empty.
-CYLPACK_HD bool line_in_cylinder(const SectionBody& c, Vec3 p, Vec3 u, double& lo, double& hi) {
-    if (!line_in_lateral(c, p, u, lo, hi)) return false;
-    const double r_along = dot(c.axis, p - c.centre), u_along = dot(c.axis, u);
-    if (u_along != 0.0) {
-        const double t0 = (-c.half_length - r_along) / u_along;
-        const double t1 = (c.half_length - r_along) / u_along;
-        lo = greater(lo, lesser(t0, t1));
-        hi = lesser(hi, greater(t0, t1));
-    } else if (std::fabs(r_along) > c.half_length) {
-        return false;
-    }
-    return lo <= hi;
-}
-
 // Extent [lo, hi] along e1 of the section of cylinder c by the plane origin + xi e1 + eta e2
 // (e1, e2, n orthonormal); false where the plane misses c. The section is the ellipse E cut from
 // the plane by the infinite cylinder, between the two lines where the face planes cut the plane;
@@ -976,6 +961,72 @@ CYLPACK_HD bool section_extent(const SectionBody& c, Vec3 origin, Vec3 n, Vec3 e
     return lo <= hi;
 }
 
+// One body's chords on the lines origin + xi e1 + t e2 (e1, e2 orthonormal in the contact plane)
+// as functions of xi: what does not depend on xi, computed once per section, since
+// section_centroid cuts ~15 chords. The line lies in the infinite cylinder where
+// a t^2 + 2 (b0 + b1 xi) t + (c0 + c1 xi + c2 xi^2) <= 0 (the part across the axis within R) and
+// between the face planes where |s0 + s1 xi + s2 t| <= L/2 (the axial coordinate).
+struct SectionChords {
+    double a, inverse_a;      // |e2 across the axis|^2; 0 for lines along the axis
+    double b0, b1;            // (r across the axis) . (e2 across the axis), linear in xi
+    double c0, c1, c2;        // |r across the axis|^2 - R^2, quadratic in xi
+    double s0, s1, s2, inverse_s2;
+    double half_length;
+};
+
+CYLPACK_HD SectionChords section_chords(const SectionBody& c, Vec3 origin, Vec3 e1, Vec3 e2) {
+    const Vec3 r0 = origin - c.centre;
+    const Vec3 p0 = reject(r0, c.axis), p1 = reject(e1, c.axis), u = reject(e2, c.axis);
+    SectionChords k;
+    k.a = norm_squared(u);
+    k.inverse_a = k.a > 0.0 ? 1.0 / k.a : 0.0;
+    k.b0 = dot(p0, u);
+    k.b1 = dot(p1, u);
+    k.c0 = norm_squared(p0) - c.radius * c.radius;
+    k.c1 = 2.0 * dot(p0, p1);
+    k.c2 = norm_squared(p1);
+    k.s0 = dot(c.axis, r0);
+    k.s1 = dot(c.axis, e1);
+    k.s2 = dot(c.axis, e2);
+    k.inverse_s2 = k.s2 != 0.0 ? 1.0 / k.s2 : 0.0;
+    k.half_length = c.half_length;
+    return k;
+}
+
+// The interval [lo, hi] of t for which origin + xi e1 + t e2 lies in the solid cylinder; false
+// where empty. The roots of the quadratic by the cancellation-free form (quadratic_roots).
+CYLPACK_HD bool chord_at(const SectionChords& k, double xi, double& lo, double& hi) {
+    const double constant = k.c0 + xi * (k.c1 + xi * k.c2);
+    if (k.a > 0.0) {
+        const double b = k.b0 + k.b1 * xi;
+        const double discriminant = b * b - k.a * constant;
+        if (discriminant < 0.0) return false;
+        const double q = -(b + std::copysign(std::sqrt(discriminant), b));
+        if (q == 0.0) {
+            lo = hi = 0.0;
+        } else {
+            const double r0 = q * k.inverse_a, r1 = constant / q;
+            lo = lesser(r0, r1);
+            hi = greater(r0, r1);
+        }
+    } else if (constant <= 0.0) {
+        lo = -HUGE_VAL;
+        hi = HUGE_VAL;
+    } else {
+        return false;
+    }
+    const double along = k.s0 + k.s1 * xi;
+    if (k.s2 != 0.0) {
+        const double t0 = (-k.half_length - along) * k.inverse_s2;
+        const double t1 = (k.half_length - along) * k.inverse_s2;
+        lo = greater(lo, lesser(t0, t1));
+        hi = lesser(hi, greater(t0, t1));
+    } else if (std::fabs(along) > k.half_length) {
+        return false;
+    }
+    return lo <= hi;
+}
+
 // Lines across the contact section (section_centroid): 8-point Gauss-Legendre in theta over
 // (0, pi), as (cos theta_k, w_k sin theta_k), the weight already carrying the Jacobian of
 // xi = mid + half cos theta.
@@ -989,12 +1040,10 @@ inline constexpr double section_nodes[section_lines][2] = {
 // Common chord of ci and cj on the line origin + xi e1 + t e2: its ends in t, and its length
 // end - start (negative where the two chords are apart; `miss` where the line misses a body).
 // Both sections are convex, so the length is a concave function of xi wherever it is defined.
-CYLPACK_HD double common_chord(const SectionBody& ci, const SectionBody& cj, Vec3 origin, Vec3 e1,
-                               Vec3 e2, double xi, double miss, double& start, double& end) {
-    const Vec3 p = origin + xi * e1;
+CYLPACK_HD double common_chord(const SectionChords& ci, const SectionChords& cj, double xi,
+                               double miss, double& start, double& end) {
     double lo_a, hi_a, lo_b, hi_b;
-    if (!line_in_cylinder(ci, p, e2, lo_a, hi_a) || !line_in_cylinder(cj, p, e2, lo_b, hi_b))
-        return miss;
+    if (!chord_at(ci, xi, lo_a, hi_a) || !chord_at(cj, xi, lo_b, hi_b)) return miss;
     start = greater(lo_a, lo_b);
     end = lesser(hi_a, hi_b);
     return end - start;
@@ -1015,9 +1064,8 @@ CYLPACK_HD double common_chord(const SectionBody& ci, const SectionBody& cj, Vec
 // inside because the steep outside piece and the nearly flat inside one put every interpolation
 // next to the inside point; this takes 3.4.) Good to `tolerance` (m), so the end moves continuously
 // with the poses to that resolution.
-CYLPACK_HD double section_end(const SectionBody& ci, const SectionBody& cj, Vec3 origin, Vec3 e1,
-                              Vec3 e2, double outside, double g_out, double inside, double g_in,
-                              double tolerance) {
+CYLPACK_HD double section_end(const SectionChords& ci, const SectionChords& cj, double outside,
+                              double g_out, double inside, double g_in, double tolerance) {
     // t in [0, 1] from outside to inside. Evaluated points: the latest outside one (o, g_o; "real"
     // where its line hit both bodies) and the one before it (o2), the latest inside one (i) and
     // the one before it (i2).
@@ -1051,8 +1099,7 @@ CYLPACK_HD double section_end(const SectionBody& ci, const SectionBody& cj, Vec3
             t = 0.5 * (lower + upper);
         }
         double start, end;
-        const double g =
-            common_chord(ci, cj, origin, e1, e2, outside + t * span, -HUGE_VAL, start, end);
+        const double g = common_chord(ci, cj, outside + t * span, -HUGE_VAL, start, end);
         bound_missed = bound_step && !(g > 0.0);
         if (g > 0.0) {
             i2 = i;
@@ -1083,7 +1130,7 @@ CYLPACK_HD double section_end(const SectionBody& ci, const SectionBody& cj, Vec3
 // extent of the intersection itself, not the common extent of the two sections (which can be
 // much wider, where two slivers cross): from the common extent (section_extent), each end is
 // moved in to the zero of the concave common chord length (section_end), found from the seed.
-// Chords along e2 are exact (line_in_cylinder); across them, xi = mid + half cos(theta), and the
+// Chords along e2 are exact (chord_at); across them, xi = mid + half cos(theta), and the
 // integral over theta of chord(theta) sin(theta) by 8-point Gauss-Legendre (section_nodes): the
 // substitution makes the integrand smooth at both kinds of range end (a chord length growing as
 // a square root at a smooth end, linearly at a corner), so the rule converges fast wherever the
@@ -1098,28 +1145,30 @@ CYLPACK_HD bool section_centroid(const SectionBody& ci, const SectionBody& cj, V
         return false;
     double lo = greater(lo_i, lo_j), hi = lesser(hi_i, hi_j);
     if (!(hi > lo)) return false;
+    const SectionChords chords_i = section_chords(ci, origin, e1, e2);
+    const SectionChords chords_j = section_chords(cj, origin, e1, e2);
     {
         const double span = hi - lo, tolerance = 1e-5 * span;
         double start, end;  // -HUGE_VAL: a line missing a body (at an end, by rounding)
         double inside = clamp(dot(seed - origin, e1), lo, hi);
-        double g_in = common_chord(ci, cj, origin, e1, e2, inside, -HUGE_VAL, start, end);
+        double g_in = common_chord(chords_i, chords_j, inside, -HUGE_VAL, start, end);
         if (!(g_in > 0.0)) {
             inside = 0.5 * (lo + hi);
-            g_in = common_chord(ci, cj, origin, e1, e2, inside, -HUGE_VAL, start, end);
+            g_in = common_chord(chords_i, chords_j, inside, -HUGE_VAL, start, end);
         }
         if (g_in > 0.0) {
             // The ends are tried 1e-9 of the span inside: exactly at an extreme point of a
             // section the line misses it by rounding. A chord there means the end is within that
             // of the common extent's, which is kept (a jump of at most 1e-9 of the span).
             const double nudge = 1e-9 * span, near_lo = lo + nudge, near_hi = hi - nudge;
-            const double g_lo = common_chord(ci, cj, origin, e1, e2, near_lo, -HUGE_VAL, start, end);
-            const double g_hi = common_chord(ci, cj, origin, e1, e2, near_hi, -HUGE_VAL, start, end);
+            const double g_lo = common_chord(chords_i, chords_j, near_lo, -HUGE_VAL, start, end);
+            const double g_hi = common_chord(chords_i, chords_j, near_hi, -HUGE_VAL, start, end);
             const double new_lo =
                 g_lo < 0.0 && near_lo < inside
-                    ? section_end(ci, cj, origin, e1, e2, near_lo, g_lo, inside, g_in, tolerance)
+                    ? section_end(chords_i, chords_j, near_lo, g_lo, inside, g_in, tolerance)
                     : lo;
             if (g_hi < 0.0 && near_hi > inside)
-                hi = section_end(ci, cj, origin, e1, e2, near_hi, g_hi, inside, g_in, tolerance);
+                hi = section_end(chords_i, chords_j, near_hi, g_hi, inside, g_in, tolerance);
             lo = new_lo;
         }
     }
@@ -1128,7 +1177,7 @@ CYLPACK_HD bool section_centroid(const SectionBody& ci, const SectionBody& cj, V
     for (int k = 0; k < section_lines; ++k) {
         const double xi = middle + half * section_nodes[k][0], weight = section_nodes[k][1];
         double start, end;
-        const double chord = common_chord(ci, cj, origin, e1, e2, xi, 0.0, start, end);
+        const double chord = common_chord(chords_i, chords_j, xi, 0.0, start, end);
         if (chord > 0.0) {
             area += weight * chord;
             moment_1 += weight * chord * xi;
