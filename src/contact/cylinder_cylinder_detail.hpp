@@ -455,7 +455,10 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
                                   BestDirection& best, bool overlap_proven) {
     constexpr int count = rim_samples;
     constexpr double spacing = two_pi / count;
-    RimSample samples[count + 1];
+    // The rim's samples, then the midpoints that halving adds (at most the budget); intervals
+    // refer to them by index, so that the interval stack moves no samples.
+    RimSample samples[count + 1 + rim_halving_budget];
+    int sample_count = count + 1;
     {
         const double cos_step = std::cos(spacing), sin_step = std::sin(spacing);
         double c = 1.0, sn = 0.0;
@@ -489,27 +492,27 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
     int budget = rim_halving_budget;
 
     struct Interval {
-        RimSample lo, hi;
+        int lo, hi;  // indices into samples
         int halvings;
     };
     // Intervals in order of their lower distance bound, so that the halving budget goes to the
     // part of the rim nearest the other first.
     int order[count];
+    double keys[count];
     for (int k = 0; k < count; ++k) {
-        const double key = samples[k].distance + samples[k + 1].distance;
+        keys[k] = samples[k].distance + samples[k + 1].distance;
         int m = k;
-        for (; m > 0 && samples[order[m - 1]].distance + samples[order[m - 1] + 1].distance > key; --m)
-            order[m] = order[m - 1];
+        for (; m > 0 && keys[order[m - 1]] > keys[k]; --m) order[m] = order[m - 1];
         order[m] = k;
     }
     for (int ordinal = 0; ordinal < count; ++ordinal) {
         const int k = order[ordinal];
         Interval stack[rim_max_halvings + 2];
         int top = 0;
-        stack[top++] = {samples[k], samples[k + 1], 0};
+        stack[top++] = {k, k + 1, 0};
         while (top > 0) {
             const Interval interval = stack[--top];
-            const RimSample &lo = interval.lo, &hi = interval.hi;
+            const RimSample &lo = samples[interval.lo], &hi = samples[interval.hi];
             const double h = hi.theta - lo.theta;
             const double limit = greater(best.value > 0.0 ? best.value : 0.0, floor_limit) +
                                  1e-12 * scale;
@@ -563,10 +566,11 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
             // unit vectors, normalised, points half-way between them (h <= 2 pi / rim_samples).
             const double sum_c = lo.c + hi.c, sum_sn = lo.sn + hi.sn;
             const double inverse = 1.0 / std::sqrt(sum_c * sum_c + sum_sn * sum_sn);
-            const RimSample middle = circles.sample(0.5 * (lo.theta + hi.theta), sum_c * inverse,
-                                                    sum_sn * inverse);
-            stack[top++] = {middle, hi, interval.halvings + 1};
-            stack[top++] = {lo, middle, interval.halvings + 1};
+            const int middle = sample_count++;
+            samples[middle] =
+                circles.sample(0.5 * (lo.theta + hi.theta), sum_c * inverse, sum_sn * inverse);
+            stack[top++] = {middle, interval.hi, interval.halvings + 1};
+            stack[top++] = {interval.lo, middle, interval.halvings + 1};
         }
     }
 }
