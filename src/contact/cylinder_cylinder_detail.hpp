@@ -259,6 +259,10 @@ CYLPACK_HD bool nearest_on_ellipse_outside(double e0, double e1, double y0, doub
         const double t = a * a + b * b;
         const double inverse_root_t = 1.0 / std::sqrt(t);
         const double phi = inverse_root_t - 1.0;
+        // phi exactly 0: the root to rounding. (Without this exit the next Newton step, landing on
+        // the bracket's end, was refused and the rest of the loop bisected down to 1e-15: 10
+        // iterations per call on average, up to 40, on the default bed.)
+        if (phi == 0.0) break;
         if (phi < 0.0) lo = root; else hi = root;
         // phi' = -T'/(2 T^(3/2)), T' = -2 (a^2/(s+r0) + b^2/(s+1)).
         const double slope = (a * a / (root + r0) + b * b / (root + 1.0)) * inverse_root_t / t;
