@@ -33,8 +33,12 @@ inline constexpr double feature_angle_tolerance = 1e-9;
 // narrow valley next to the other body's face (n along the projection of a_other) are samples.
 inline constexpr int band_circle_samples = 32;
 // Samples on a rim circle where the rim-rim critical points are bracketed (a multiple of 4); the
-// intervals between them are then resolved by proof or halving (search_rim_branch).
-inline constexpr int rim_samples = 16;
+// intervals between them are then resolved by proof or halving (search_rim_branch), so the count
+// trades first samples against halvings. On the default bed 8 took 4 % fewer instructions per
+// touching pair than 16 (24: 6 % more), with the same contacts to 16 digits, and left fewer
+// intervals to the halving budget (983 against 1,554 of 6,775 searched branches per pass: the
+// near-coaxial rims of bodies lying face on face).
+inline constexpr int rim_samples = 8;
 
 inline constexpr double two_pi = 6.283185307179586476925286766559;
 
