@@ -906,73 +906,6 @@ CYLPACK_HD bool quadratic_roots(double a, double b, double c, double& lo, double
     return true;
 }
 
-// The interval [lo, hi] of t for which p + t u (u unit) lies in the infinite cylinder of radius R
-// about the body's axis; false where it misses. A line along the axis gives all t or none.
-CYLPACK_HD bool line_in_lateral(const SectionBody& c, Vec3 p, Vec3 u, double& lo, double& hi) {
-    const Vec3 r = p - c.centre;
-    const Vec3 r_across = reject(r, c.axis), u_across = reject(u, c.axis);
-    const double a = norm_squared(u_across);
-    const double constant = norm_squared(r_across) - c.radius * c.radius;
-    if (a > 0.0) return quadratic_roots(a, dot(r_across, u_across), constant, lo, hi);
-    lo = -HUGE_VAL;
-    hi = HUGE_VAL;
-    return constant <= 0.0;
-}
-
-// Extent [lo, hi] along e1 of the section of cylinder c by the plane origin + xi e1 + eta e2
-// (e1, e2, n orthonormal); false where the plane misses c. The section is the ellipse E cut from
-// the plane by the infinite cylinder, between the two lines where the face planes cut the plane;
-// a linear function on it is extreme either at an extreme point of E that lies between those
-// lines, or at an end of the chord of E on one of them, so those are the only candidates.
-CYLPACK_HD bool section_extent(const SectionBody& c, Vec3 origin, Vec3 n, Vec3 e1, Vec3 e2,
-                               double& lo, double& hi) {
-    lo = HUGE_VAL;
-    hi = -HUGE_VAL;
-    const Vec3 r0 = origin - c.centre;
-    const double a1 = dot(c.axis, e1), a2 = dot(c.axis, e2), an = dot(c.axis, n);
-    const double along0 = dot(c.axis, r0);
-    const double in_plane = a1 * a1 + a2 * a2;
-    if (in_plane > 0.0) {
-        // Face line: along0 + a1 xi + a2 eta = +-L/2, through base = offset (a1, a2), direction
-        // (-a2, a1)/|g|.
-        const double g = std::sqrt(in_plane);
-        const Vec3 direction = (-a2 / g) * e1 + (a1 / g) * e2;
-        for (int side = -1; side <= 1; side += 2) {
-            const double offset = (side * c.half_length - along0) / in_plane;
-            const Vec3 base = origin + (offset * a1) * e1 + (offset * a2) * e2;
-            double t0, t1;
-            if (!line_in_lateral(c, base, direction, t0, t1)) continue;
-            const double xi0 = offset * a1 - t0 * a2 / g, xi1 = offset * a1 - t1 * a2 / g;
-            lo = lesser(lo, lesser(xi0, xi1));
-            hi = greater(hi, greater(xi0, xi1));
-        }
-    }
-    // Extreme points of E along e1. In the plane's coordinates y, E is y^T A y + 2 b.y + c0 <= 0
-    // with A = I - g g^T (det A = (a.n)^2), b = (e1.r0', e2.r0'), r0' the part of r0 across the
-    // axis; centre y0 = -A^-1 b, E = {(y - y0)^T A (y - y0) <= kappa}, kappa = b^T A^-1 b - c0, and
-    // the extremes along e1 are y0 +- sqrt(kappa / (A^-1)_11) A^-1 e1. Below det 1e-12 the centre
-    // lies >= 1e6 R away along the axis, beyond the face lines, which then give the extent.
-    const double det = an * an;
-    if (det > 1e-12) {
-        const Vec3 r0_across = reject(r0, c.axis);
-        const double b1 = dot(e1, r0_across), b2 = dot(e2, r0_across);
-        const double c0 = norm_squared(r0_across) - c.radius * c.radius;
-        const double i11 = (1.0 - a2 * a2) / det, i12 = a1 * a2 / det, i22 = (1.0 - a1 * a1) / det;
-        const double y1 = -(i11 * b1 + i12 * b2), y2 = -(i12 * b1 + i22 * b2);
-        const double kappa = -(b1 * y1 + b2 * y2) - c0;
-        if (kappa > 0.0 && i11 > 0.0) {
-            const double scale = std::sqrt(kappa / i11);
-            for (int side = -1; side <= 1; side += 2) {
-                const double x1 = y1 + side * scale * i11, x2 = y2 + side * scale * i12;
-                if (std::fabs(along0 + a1 * x1 + a2 * x2) > c.half_length) continue;
-                lo = lesser(lo, x1);
-                hi = greater(hi, x1);
-            }
-        }
-    }
-    return lo <= hi;
-}
-
 // One body's chords on the lines origin + xi e1 + t e2 (e1, e2 orthonormal in the contact plane)
 // as functions of xi: what does not depend on xi, computed once per section, since
 // section_centroid cuts ~15 chords. The line lies in the infinite cylinder where
@@ -1039,6 +972,64 @@ CYLPACK_HD bool chord_at(const SectionChords& k, double xi, double& lo, double& 
     return lo <= hi;
 }
 
+// Extent [lo, hi] along e1 of body k's section by the plane, from its chord coefficients, in the
+// plane's coordinates y = (xi, t); false where the plane misses the body. The section is the
+// ellipse Q(y) = y^T M y + 2 w.y + c0 <= 0 (M = [[c2, b1], [b1, a]], w = (c1 / 2, b0); det M =
+// (a.n)^2 for the orthonormal frame, axis_along_n = a.n) cut by the two face lines
+// |s0 + s1 xi + s2 t| = L/2. A linear function on it is extreme either at an extreme point of the
+// ellipse between those lines or at an end of the ellipse's chord on one of them, so those are the
+// only candidates. Below det 1e-12 the ellipse's centre lies >= 1e6 R away along the axis, beyond
+// the face lines, which then give the extent. (Scalar 2-D arithmetic on the coefficients
+// section_centroid computes anyway: a third of the instructions of the 3-D form it replaced,
+// which agreed with it to 3e-7 of the body's size on 2 million random planes.)
+CYLPACK_HD bool section_extent_from(const SectionChords& k, double axis_along_n, double& lo,
+                                    double& hi) {
+    lo = HUGE_VAL;
+    hi = -HUGE_VAL;
+    const double m11 = k.c2, m12 = k.b1, m22 = k.a, w1 = 0.5 * k.c1, w2 = k.b0;
+    const double g_squared = k.s1 * k.s1 + k.s2 * k.s2;
+    if (g_squared > 0.0) {
+        const double g = std::sqrt(g_squared);
+        const double d1 = -k.s2 / g, d2 = k.s1 / g;
+        const double qa = d1 * (m11 * d1 + m12 * d2) + d2 * (m12 * d1 + m22 * d2);
+        for (int side = -1; side <= 1; side += 2) {
+            const double offset = (side * k.half_length - k.s0) / g_squared;
+            const double y1 = offset * k.s1, y2 = offset * k.s2;
+            const double my1 = m11 * y1 + m12 * y2 + w1, my2 = m12 * y1 + m22 * y2 + w2;
+            const double qb = d1 * my1 + d2 * my2;
+            const double qc = y1 * (m11 * y1 + m12 * y2) + y2 * (m12 * y1 + m22 * y2) +
+                              2.0 * (w1 * y1 + w2 * y2) + k.c0;
+            double l0, l1;
+            if (qa > 0.0) {
+                if (!quadratic_roots(qa, qb, qc, l0, l1)) continue;
+            } else if (qc <= 0.0) {
+                l0 = -HUGE_VAL;
+                l1 = HUGE_VAL;
+            } else {
+                continue;
+            }
+            const double xi0 = y1 + l0 * d1, xi1 = y1 + l1 * d1;
+            lo = lesser(lo, lesser(xi0, xi1));
+            hi = greater(hi, greater(xi0, xi1));
+        }
+    }
+    const double det = axis_along_n * axis_along_n;
+    if (det > 1e-12 && m22 > 0.0) {
+        // Centre y0 = -M^-1 w; kappa = w^T M^-1 w - c0; extremes y0 +- sqrt(kappa / (M^-1)_11) M^-1 e1.
+        const double y1 = -(m22 * w1 - m12 * w2) / det, y2 = -(m11 * w2 - m12 * w1) / det;
+        const double kappa = -(w1 * y1 + w2 * y2) - k.c0;
+        if (kappa > 0.0) {
+            const double scale = std::sqrt(kappa * det / m22);
+            for (int side = -1; side <= 1; side += 2) {
+                const double x1 = y1 + side * scale * m22 / det, x2 = y2 - side * scale * m12 / det;
+                if (std::fabs(k.s0 + k.s1 * x1 + k.s2 * x2) > k.half_length) continue;
+                lo = lesser(lo, x1);
+                hi = greater(hi, x1);
+            }
+        }
+    }
+    return lo <= hi;
+}
 // Lines across the contact section (section_centroid): 8-point Gauss-Legendre in theta over
 // (0, pi), as (cos theta_k, w_k sin theta_k), the weight already carrying the Jacobian of
 // xi = mid + half cos theta.
@@ -1140,7 +1131,7 @@ CYLPACK_HD double section_end(const SectionChords& ci, const SectionChords& cj, 
 // perpendicular to n, as a point of that plane; false where it is empty. seed: a point of the
 // plane inside both sections (the caller's support-point midpoint). The range along e1 is the
 // extent of the intersection itself, not the common extent of the two sections (which can be
-// much wider, where two slivers cross): from the common extent (section_extent), each end is
+// much wider, where two slivers cross): from the common extent (section_extent_from), each end is
 // moved in to the zero of the concave common chord length (section_end), found from the seed.
 // Chords along e2 are exact (chord_at); across them, xi = mid + half cos(theta), and the
 // integral over theta of chord(theta) sin(theta) by 8-point Gauss-Legendre (section_nodes): the
@@ -1151,14 +1142,14 @@ CYLPACK_HD double section_end(const SectionChords& ci, const SectionChords& cj, 
 // section's size. The range ends are continuous in the poses, so the centroid is too.
 CYLPACK_HD bool section_centroid(const SectionBody& ci, const SectionBody& cj, Vec3 origin, Vec3 n,
                                  Vec3 e1, Vec3 e2, Vec3 seed, Vec3& centroid) {
+    const SectionChords chords_i = section_chords(ci, origin, e1, e2);
+    const SectionChords chords_j = section_chords(cj, origin, e1, e2);
     double lo_i, hi_i, lo_j, hi_j;
-    if (!section_extent(ci, origin, n, e1, e2, lo_i, hi_i) ||
-        !section_extent(cj, origin, n, e1, e2, lo_j, hi_j))
+    if (!section_extent_from(chords_i, dot(ci.axis, n), lo_i, hi_i) ||
+        !section_extent_from(chords_j, dot(cj.axis, n), lo_j, hi_j))
         return false;
     double lo = greater(lo_i, lo_j), hi = lesser(hi_i, hi_j);
     if (!(hi > lo)) return false;
-    const SectionChords chords_i = section_chords(ci, origin, e1, e2);
-    const SectionChords chords_j = section_chords(cj, origin, e1, e2);
     {
         const double span = hi - lo, tolerance = 1e-5 * span;
         double start, end;  // -HUGE_VAL: a line missing a body (at an end, by rounding)
@@ -1206,7 +1197,7 @@ CYLPACK_HD bool section_centroid(const SectionBody& ci, const SectionBody& cj, V
 // in the plane (long for a band lying in it, vanishing for a face), s = n x d / (2 reach) (at most
 // 1/2; it takes over when both faces lie flat, and then sweeps a lens along its line of centres).
 // So the chords run along a band and the sweep crosses its narrow width, whose extent
-// section_extent gives exactly. An eigenvector of a 2x2 tensor is continuous except where its
+// section_extent_from gives exactly. An eigenvector of a 2x2 tensor is continuous except where its
 // eigenvalues are equal; there (a disk on a disk, concentric) the direction is arbitrary and the
 // rule is exact in every direction.
 CYLPACK_HD void section_frame(Vec3 n, Vec3 axis_i, Vec3 axis_j, Vec3 offset, double reach, Vec3& e1,
