@@ -954,6 +954,71 @@ TEST(CylinderCylinderDetail, ClosedFormBandCircleMinimumMatchesDenseSampling) {
     EXPECT_GT(solved, 500);
 }
 
+// The extent of a body's section by a plane (detail::section_extent_from, the range of the
+// contact-section integral) against membership tests with in_cylinder: every point of a grid over
+// the plane that lies in the body has lo <= xi <= hi, and on the lines xi = lo +- d and
+// hi -+ d (d = 1e-3 of the body's size) a fine sampling along e2 finds points of the body just
+// inside the extent and none just outside. (The grid's own extremes can stay more than a cell
+// inside where the section ends in a sharp corner.) Planes at random, through the axis (n
+// perpendicular to it) and across it (n along it).
+TEST(CylinderCylinderDetail, SectionExtentMatchesAGridOfThePlane) {
+    std::mt19937_64 rng(99);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    const auto random_unit = [&] { return normalized(Vec3{gauss(rng), gauss(rng), gauss(rng)}); };
+    int checked = 0;
+    for (int trial = 0; trial < 240; ++trial) {
+        const Cylinder c{0.5 + 0.5 * uniform(rng) + 0.6, 0.3 + 1.5 * (1.0 + uniform(rng))};
+        const Vec3 a = random_unit();
+        Vec3 n = random_unit();
+        if (trial % 3 == 1) n = normalized(cross(a, random_unit()));  // plane through the axis
+        if (trial % 3 == 2) n = a;                                    // plane across the axis
+        Vec3 e1, e2;
+        orthonormal_basis(n, e1, e2);
+        const Vec3 centre{uniform(rng), uniform(rng), uniform(rng)};
+        const Vec3 origin = centre + (0.4 * c.radius * uniform(rng)) * n +
+                            (0.3 * c.radius * uniform(rng)) * e1;
+        const detail::SectionBody body{centre, a, c.radius, 0.5 * c.length};
+        const detail::SectionChords chords = detail::section_chords(body, origin, e1, e2);
+        double lo = 0.0, hi = 0.0;
+        const bool found = detail::section_extent_from(chords, dot(a, n), lo, hi);
+        const Pose pose = make_pose(centre, a);
+        const double reach = c.radius + c.length;
+        constexpr int cells = 400;
+        const double cell = 2.0 * reach / cells;
+        double grid_lo = HUGE_VAL, grid_hi = -HUGE_VAL;
+        int inside = 0;
+        for (int p = 0; p < cells; ++p) {
+            for (int q = 0; q < cells; ++q) {
+                const double xi = -reach + (p + 0.5) * cell, t = -reach + (q + 0.5) * cell;
+                if (!in_cylinder(c, pose, origin + xi * e1 + t * e2)) continue;
+                ++inside;
+                grid_lo = std::fmin(grid_lo, xi);
+                grid_hi = std::fmax(grid_hi, xi);
+            }
+        }
+        if (inside < 400) continue;  // a sliver thinner than the grid resolves
+        ++checked;
+        ASSERT_TRUE(found) << trial;
+        EXPECT_LE(lo, grid_lo + 1e-12) << trial;
+        EXPECT_GE(hi, grid_hi - 1e-12) << trial;
+        const auto line_meets_body = [&](double xi) {
+            constexpr int samples = 200000;
+            for (int k = 0; k < samples; ++k) {
+                const double t = -reach + (k + 0.5) * (2.0 * reach / samples);
+                if (in_cylinder(c, pose, origin + xi * e1 + t * e2)) return true;
+            }
+            return false;
+        };
+        const double d = 1e-3 * reach;
+        EXPECT_TRUE(line_meets_body(lo + d)) << trial;
+        EXPECT_TRUE(line_meets_body(hi - d)) << trial;
+        EXPECT_FALSE(line_meets_body(lo - d)) << trial;
+        EXPECT_FALSE(line_meets_body(hi + d)) << trial;
+    }
+    EXPECT_GT(checked, 150);
+}
+
 // ------------------------------------------------------------------------- regressions
 
 // Worst cases printed by narrow_phase_reference_test (family and pair index) before the rim-rim
