@@ -912,7 +912,7 @@ CYLPACK_HD bool quadratic_roots(double a, double b, double c, double& lo, double
 // a t^2 + 2 (b0 + b1 xi) t + (c0 + c1 xi + c2 xi^2) <= 0 (the part across the axis within R) and
 // between the face planes where |s0 + s1 xi + s2 t| <= L/2 (the axial coordinate).
 struct SectionChords {
-    double a, inverse_a;      // |e2 across the axis|^2; 0 for lines along the axis
+    double a;                 // |e2 across the axis|^2; 0 for lines along the axis
     double b0, b1;            // (r across the axis) . (e2 across the axis), linear in xi
     double c0, c1, c2;        // |r across the axis|^2 - R^2, quadratic in xi
     double s0, s1, s2, inverse_s2;
@@ -924,7 +924,6 @@ CYLPACK_HD SectionChords section_chords(const SectionBody& c, Vec3 origin, Vec3 
     const Vec3 p0 = reject(r0, c.axis), p1 = reject(e1, c.axis), u = reject(e2, c.axis);
     SectionChords k;
     k.a = norm_squared(u);
-    k.inverse_a = k.a > 0.0 ? 1.0 / k.a : 0.0;
     k.b0 = dot(p0, u);
     k.b1 = dot(p1, u);
     k.c0 = norm_squared(p0) - c.radius * c.radius;
@@ -939,21 +938,11 @@ CYLPACK_HD SectionChords section_chords(const SectionBody& c, Vec3 origin, Vec3 
 }
 
 // The interval [lo, hi] of t for which origin + xi e1 + t e2 lies in the solid cylinder; false
-// where empty. The roots of the quadratic by the cancellation-free form (quadratic_roots).
+// where empty.
 CYLPACK_HD bool chord_at(const SectionChords& k, double xi, double& lo, double& hi) {
     const double constant = k.c0 + xi * (k.c1 + xi * k.c2);
     if (k.a > 0.0) {
-        const double b = k.b0 + k.b1 * xi;
-        const double discriminant = b * b - k.a * constant;
-        if (discriminant < 0.0) return false;
-        const double q = -(b + std::copysign(std::sqrt(discriminant), b));
-        if (q == 0.0) {
-            lo = hi = 0.0;
-        } else {
-            const double r0 = q * k.inverse_a, r1 = constant / q;
-            lo = lesser(r0, r1);
-            hi = greater(r0, r1);
-        }
+        if (!quadratic_roots(k.a, k.b0 + k.b1 * xi, constant, lo, hi)) return false;
     } else if (constant <= 0.0) {
         lo = -HUGE_VAL;
         hi = HUGE_VAL;
@@ -995,10 +984,10 @@ CYLPACK_HD bool section_extent_from(const SectionChords& k, double axis_along_n,
         for (int side = -1; side <= 1; side += 2) {
             const double offset = (side * k.half_length - k.s0) / g_squared;
             const double y1 = offset * k.s1, y2 = offset * k.s2;
+            // M y + w, and Q at the base point: y.(M y + w) + w.y + c0.
             const double my1 = m11 * y1 + m12 * y2 + w1, my2 = m12 * y1 + m22 * y2 + w2;
             const double qb = d1 * my1 + d2 * my2;
-            const double qc = y1 * (m11 * y1 + m12 * y2) + y2 * (m12 * y1 + m22 * y2) +
-                              2.0 * (w1 * y1 + w2 * y2) + k.c0;
+            const double qc = y1 * my1 + y2 * my2 + w1 * y1 + w2 * y2 + k.c0;
             double l0, l1;
             if (qa > 0.0) {
                 if (!quadratic_roots(qa, qb, qc, l0, l1)) continue;
@@ -1030,6 +1019,7 @@ CYLPACK_HD bool section_extent_from(const SectionChords& k, double axis_along_n,
     }
     return lo <= hi;
 }
+
 // Lines across the contact section (section_centroid): 8-point Gauss-Legendre in theta over
 // (0, pi), as (cos theta_k, w_k sin theta_k), the weight already carrying the Jacobian of
 // xi = mid + half cos theta.
