@@ -21,8 +21,9 @@ import argparse
 import json
 import math
 import pathlib
-import re
 import sys
+
+from sweep_cases import cases_by_aspect_ratio
 
 
 def value_at(document, dotted_key):
@@ -50,20 +51,14 @@ def main():
     parser.add_argument("--to", dest="hi", type=float, default=100.0)
     args = parser.parse_args()
 
-    seen, values = set(), {}
-    for sweep_dir in args.sweep_dirs:
-        for case in sorted(sweep_dir.glob("ar*")):
-            match = re.fullmatch(r"ar([0-9.]+)(_r[0-9]+)?", case.name)
+    values = {}
+    cases = cases_by_aspect_ratio(args.sweep_dirs, "analysis.json", args.lo, args.hi)
+    for aspect_ratio, directories in cases.items():
+        for case in directories:
             path = case / "analysis.json"
-            if not match or not path.is_file() or case.name in seen:
-                continue
-            aspect_ratio = float(match.group(1))
-            if not args.lo <= aspect_ratio <= args.hi:
-                continue
             value = value_at(json.loads(path.read_text()), args.key)
             if value is None:
                 sys.exit(f"curve_features: {path}: no numeric key '{args.key}'")
-            seen.add(case.name)
             values.setdefault(aspect_ratio, []).append(float(value))
     if not values:
         sys.exit("curve_features: no case directory with analysis.json in "

@@ -12,8 +12,9 @@ about one bin (printed).
 import argparse
 import csv
 import pathlib
-import re
 import sys
+
+from sweep_cases import cases_by_aspect_ratio
 
 
 def read_rdf(path):
@@ -36,11 +37,8 @@ def main():
     parser.add_argument("--above", type=float, default=1.05)
     args = parser.parse_args()
     name = "rdf_local.csv" if args.local else "rdf.csv"
-    cases = {}
-    for case in sorted(args.sweep_dir.glob("ar*")):
-        match = re.fullmatch(r"ar([0-9.]+)(_r[0-9]+)?", case.name)
-        if match and (case / name).is_file():
-            cases.setdefault(float(match.group(1)), []).append(case / name)
+    cases = {aspect_ratio: [case / name for case in directories] for aspect_ratio, directories
+             in cases_by_aspect_ratio([args.sweep_dir], name).items()}
     if not cases:
         sys.exit(f"rdf_peaks: no case directory with {name} in {args.sweep_dir}")
     for aspect_ratio in sorted(cases):

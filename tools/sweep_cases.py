@@ -1,0 +1,25 @@
+"""Case directories of one or more sweep directories, grouped by L/D (for the tools/ scripts).
+
+A case directory is ar<L/D> or ar<L/D>_r<k> (`cylpack sweep`'s names, docs/sweep.md). A case
+name found in more than one sweep directory is taken once, from the first, so that a directory
+holding copies of another's cases can be read beside it.
+"""
+import pathlib
+import re
+
+CASE_NAME = re.compile(r"ar([0-9.]+)(_r[0-9]+)?")
+
+
+def cases_by_aspect_ratio(sweep_dirs, required_file, lo=0.0, hi=float("inf")):
+    """{L/D: [case directory, ...]} of the cases holding required_file, lo <= L/D <= hi."""
+    seen, cases = set(), {}
+    for sweep_dir in sweep_dirs:
+        for case in sorted(pathlib.Path(sweep_dir).glob("ar*")):
+            match = CASE_NAME.fullmatch(case.name)
+            if not match or case.name in seen or not (case / required_file).is_file():
+                continue
+            aspect_ratio = float(match.group(1))
+            if lo <= aspect_ratio <= hi:
+                seen.add(case.name)
+                cases.setdefault(aspect_ratio, []).append(case)
+    return cases
