@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -86,7 +89,8 @@ void expect_same_state(const Simulation& a, const Simulation& b) {
     EXPECT_TRUE(same_bits(a.kinetic_energy(), b.kinetic_energy()));
     EXPECT_TRUE(same_bits(a.time(), b.time()));
     // Everything carried, settling detector and grid reference included, byte for byte.
-    EXPECT_EQ(io::serialize_checkpoint({"", a.state()}), io::serialize_checkpoint({"", b.state()}));
+    EXPECT_EQ(io::serialize_checkpoint({"", 0.0, a.state()}),
+              io::serialize_checkpoint({"", 0.0, b.state()}));
 }
 
 TEST(Checkpoint, ResumedRunHasTheBitsOfTheUninterruptedOne) {
@@ -100,9 +104,10 @@ TEST(Checkpoint, ResumedRunHasTheBitsOfTheUninterruptedOne) {
     first.insert_particles(config);
     for (int k = 0; k < half; ++k) first.step();
     ASSERT_GT(first.pair_contacts().size(), 0u);  // history to carry across the checkpoint
-    const std::string bytes = io::serialize_checkpoint({to_toml(config), first.state()});
+    const std::string bytes = io::serialize_checkpoint({to_toml(config), 12.5, first.state()});
     const io::Checkpoint loaded = io::parse_checkpoint(bytes, "memory");
     EXPECT_EQ(loaded.config_text, to_toml(config));
+    EXPECT_EQ(loaded.wall_time, 12.5);
     EXPECT_EQ(io::serialize_checkpoint(loaded), bytes);
 
     Simulation resumed(settings_of(config));
@@ -140,7 +145,7 @@ class CorruptCheckpoint : public ::testing::Test {
         Simulation simulation(settings_of(config));
         simulation.insert_particles(config);
         for (int k = 0; k < 5; ++k) simulation.step();
-        bytes_ = io::serialize_checkpoint({to_toml(config), simulation.state()});
+        bytes_ = io::serialize_checkpoint({to_toml(config), 0.0, simulation.state()});
         path_ = std::filesystem::temp_directory_path() /
                 ("cylpack_checkpoint_test_" + std::to_string(::getpid()) + ".bin");
     }
@@ -317,8 +322,52 @@ TEST_F(PourResume, ResumedPourWritesTheSamePackingAsTheUninterruptedOne) {
     // The final checkpoints hold the same state; only output.directory differs in their config.
     const io::Checkpoint a = io::read_checkpoint(*straight_ / "checkpoint.bin");
     const io::Checkpoint b = io::read_checkpoint(*interrupted_ / "checkpoint.bin");
-    EXPECT_EQ(io::serialize_checkpoint({"", a.state}), io::serialize_checkpoint({"", b.state}));
+    EXPECT_EQ(io::serialize_checkpoint({"", 0.0, a.state}),
+              io::serialize_checkpoint({"", 0.0, b.state}));
     EXPECT_EQ(a.state.step_count, 2400);
+}
+
+// The summary of a resumed run counts the wall time of every session (carried in the
+// checkpoint), and says where it resumed; the rates are the last session's.
+TEST_F(PourResume, ResumedSummaryCountsEverySessionsWallTime) {
+    const auto summary_of = [](const std::filesystem::path& run) {
+        return nlohmann::json::parse(read_file(run / "summary.json"));
+    };
+    const nlohmann::json straight = summary_of(*straight_);
+    EXPECT_EQ(straight["resumed_at_step"], 0);
+    EXPECT_EQ(straight["wall_time"], straight["session_wall_time"]);
+    const nlohmann::json resumed = summary_of(*interrupted_);
+    ASSERT_EQ(resumed["resumed_at_step"], 1400) << resumed.dump(2);
+    EXPECT_TRUE(resumed["wall_time_covers_every_session"].get<bool>());
+    const double first_session = io::read_checkpoint(*interrupted_ / "checkpoint.bin").wall_time -
+                                 resumed["session_wall_time"].get<double>();
+    EXPECT_GT(first_session, 0.0);
+    EXPECT_GT(resumed["wall_time"].get<double>(), resumed["session_wall_time"].get<double>());
+}
+
+// A version-1 file (the same layout without wall_time after the config) still resumes: the same
+// state, and a wall time marked unknown (NaN). Built here from a version-2 file by the format of
+// checkpoint.hpp: drop the 8 bytes after the config, set version 1, fix length and checksum.
+TEST(Checkpoint, VersionOneFileIsReadWithUnknownWallTime) {
+    const Config config = pour_config();
+    Simulation simulation(settings_of(config));
+    simulation.insert_particles(config);
+    for (int k = 0; k < 50; ++k) simulation.step();
+    const std::string text = to_toml(config);
+    const std::string v2 = io::serialize_checkpoint({text, 3.0, simulation.state()});
+    constexpr std::size_t header = 40;
+    std::string payload = v2.substr(header);
+    payload.erase(8 + text.size(), 8);
+    std::string v1 = v2.substr(0, header) + payload;
+    const std::uint32_t version = 1;
+    const std::uint64_t length = payload.size(), checksum = io::fnv1a_64(payload);
+    std::memcpy(v1.data() + 8, &version, sizeof version);
+    std::memcpy(v1.data() + 16, &length, sizeof length);
+    std::memcpy(v1.data() + 24, &checksum, sizeof checksum);
+    const io::Checkpoint loaded = io::parse_checkpoint(v1, "version 1");
+    EXPECT_TRUE(std::isnan(loaded.wall_time));
+    EXPECT_EQ(loaded.config_text, text);
+    EXPECT_EQ(io::serialize_checkpoint({text, 3.0, loaded.state}), v2);
 }
 
 }  // namespace

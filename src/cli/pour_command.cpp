@@ -273,6 +273,8 @@ int run_pour(const PourOptions& options) {
                          e.what());
                 return 1;
             }
+            description.resumed_at_step = simulation.step_count();
+            description.earlier_wall_time = resumed->checkpoint.wall_time;
             log.line(format("resumed from %s at step %lld (t = %.6g s)",
                             resumed->checkpoint_path.string().c_str(),
                             static_cast<long long>(simulation.step_count()), simulation.time()));
@@ -340,12 +342,17 @@ int run_pour(const PourOptions& options) {
                 ? std::max<std::int64_t>(1, std::llround(config.run.checkpoint_interval /
                                                          description.time_step.time_step))
                 : 0;
-        const auto write_checkpoint = [&](const Simulation& s, const std::filesystem::path& path) {
-            io::write_checkpoint(path, io::Checkpoint{config_text, s.state()});
-        };
-
         // Progress: a refreshed line on a terminal; otherwise one line per percent of max_time.
         const auto start = std::chrono::steady_clock::now();
+        // Each checkpoint carries the run's wall time so far, so that a resumed run's summary
+        // counts every session (a version-1 checkpoint's unknown NaN stays NaN).
+        const auto write_checkpoint = [&](const Simulation& s, const std::filesystem::path& path) {
+            const double session =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            io::write_checkpoint(path, io::Checkpoint{config_text,
+                                                      description.earlier_wall_time + session,
+                                                      s.state()});
+        };
         auto last_refresh = start;
         const double percent = 0.01 * config.run.max_time;
         double next_percent = percent * (std::floor(simulation.time() / percent) + 1.0);

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -192,6 +193,7 @@ constexpr std::size_t force_bytes = 16 * sizeof(double) + 1;
 void write_payload(Writer& w, const Checkpoint& c) {
     const SimulationState& s = c.state;
     w.text(c.config_text);
+    w.value(c.wall_time);
     w.value(s.step_count);
     w.value(s.time_step);
     w.flag(s.forces_ready);
@@ -231,10 +233,11 @@ void write_payload(Writer& w, const Checkpoint& c) {
     }
 }
 
-Checkpoint read_payload(Reader& r) {
+Checkpoint read_payload(Reader& r, std::uint32_t version) {
     Checkpoint c;
     SimulationState& s = c.state;
     c.config_text = r.text("config");
+    c.wall_time = version >= 2 ? r.value<double>("wall_time") : std::nan("");
     s.step_count = r.value<std::int64_t>("step_count");
     s.time_step = r.value<double>("time_step");
     s.forces_ready = r.flag("forces_ready");
@@ -330,9 +333,10 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& source_na
         throw refuse("corrupt checkpoint: truncated header (" + std::to_string(bytes.size()) +
                      " bytes, the header alone has " + std::to_string(header_size) + ")");
     const auto version = read_header_value<std::uint32_t>(bytes, 8);
-    if (version != checkpoint_version)
+    if (version != 1 && version != checkpoint_version)
         throw refuse("unsupported checkpoint format version " + std::to_string(version) +
-                     " (this cylpack reads version " + std::to_string(checkpoint_version) + ")");
+                     " (this cylpack reads versions 1 and " + std::to_string(checkpoint_version) +
+                     ")");
     if (read_header_value<std::uint32_t>(bytes, 12) != byte_order_mark)
         throw refuse("checkpoint written with a different byte order");
     const auto payload_size = read_header_value<std::uint64_t>(bytes, 16);
@@ -348,7 +352,7 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& source_na
         throw refuse("corrupt checkpoint: checksum mismatch (FNV-1a 64 of the payload differs "
                      "from the header's)");
     Reader reader(payload, source_name);
-    return read_payload(reader);
+    return read_payload(reader, version);
 }
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -141,7 +142,13 @@ std::string summary_json(const RunSummary& summary, const RunDescription& d,
         s.windowed_relative_kinetic_energy();
     j["steps"] = summary.total_steps;
     j["simulated_time"] = summary.simulated_time;
-    j["wall_time"] = summary.wall_time;
+    // wall_time: the whole run, every session of a resumed one; session_wall_time and the rates:
+    // this session's.
+    const bool earlier_known = std::isfinite(d.earlier_wall_time);
+    j["wall_time"] = summary.wall_time + (earlier_known ? d.earlier_wall_time : 0.0);
+    j["wall_time_covers_every_session"] = earlier_known;
+    j["session_wall_time"] = summary.wall_time;
+    j["resumed_at_step"] = d.resumed_at_step;
     j["steps_per_second"] = summary.steps_per_second;
     j["particle_steps_per_second"] = summary.particle_steps_per_second;
     j["threads"] = d.threads;

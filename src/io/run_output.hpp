@@ -47,6 +47,10 @@ struct RunDescription {
     double equivalent_diameter = 0.0;    // d_p, m
     int threads = 1;
     std::string error;                   // a SimulationError's message, empty when none
+    // A resumed run: the step it continued from, and the wall time of its earlier sessions (s;
+    // NaN where the checkpoint did not record it, version 1). Zero for a fresh run.
+    std::int64_t resumed_at_step = 0;
+    double earlier_wall_time = 0.0;
 };
 
 std::string summary_json(const RunSummary& summary, const RunDescription& description,
