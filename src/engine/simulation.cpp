@@ -358,24 +358,45 @@ void Simulation::compute_forces() {
     timings_.cached_separations += cached_separations;
 
     // Touching pairs in (i, j) order, with the history of the same pair from the last step
-    // (both arrays sorted, so one merge pass).
+    // (both arrays sorted by (i, j)). In blocks of candidates, in parallel: each block counts its
+    // touching pairs, a prefix sum places them, and each block merges its stretch of the sorted
+    // candidates with the previous contacts from the first one not below its first pair. Every
+    // contact lands in the same slot with the same history whatever the blocks and threads.
     std::swap(contacts_, previous_contacts_);
-    contacts_.clear();
-    std::size_t old = 0;
-    for (std::ptrdiff_t k = 0; k < candidate_count; ++k) {
-        if (!candidate_geometry_[k].touching) continue;
-        PairContact contact;
-        contact.i = candidates[k].i;
-        contact.j = candidates[k].j;
-        contact.geometry = candidate_geometry_[k];
-        while (old < previous_contacts_.size() &&
-               (previous_contacts_[old].i < contact.i ||
-                (previous_contacts_[old].i == contact.i && previous_contacts_[old].j < contact.j)))
-            ++old;
-        if (old < previous_contacts_.size() && previous_contacts_[old].i == contact.i &&
-            previous_contacts_[old].j == contact.j)
-            contact.history_before = previous_contacts_[old].force.history;
-        contacts_.push_back(contact);
+    constexpr std::ptrdiff_t merge_block = 2048;
+    const std::ptrdiff_t block_count = (candidate_count + merge_block - 1) / merge_block;
+    merge_offset_.assign(static_cast<std::size_t>(block_count) + 1, 0);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (std::ptrdiff_t b = 0; b < block_count; ++b) {
+        const std::ptrdiff_t end = std::min(candidate_count, (b + 1) * merge_block);
+        std::size_t touching = 0;
+        for (std::ptrdiff_t k = b * merge_block; k < end; ++k)
+            touching += candidate_geometry_[k].touching ? 1 : 0;
+        merge_offset_[b + 1] = touching;
+    }
+    for (std::ptrdiff_t b = 0; b < block_count; ++b) merge_offset_[b + 1] += merge_offset_[b];
+    contacts_.resize(merge_offset_[block_count]);
+    const auto before = [](const PairContact& c, const CandidatePair& p) {
+        return c.i < p.i || (c.i == p.i && c.j < p.j);
+    };
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (std::ptrdiff_t b = 0; b < block_count; ++b) {
+        const std::ptrdiff_t first = b * merge_block;
+        const std::ptrdiff_t end = std::min(candidate_count, first + merge_block);
+        std::size_t slot = merge_offset_[b];
+        auto old = std::lower_bound(previous_contacts_.begin(), previous_contacts_.end(),
+                                    candidates[first], before);
+        for (std::ptrdiff_t k = first; k < end; ++k) {
+            if (!candidate_geometry_[k].touching) continue;
+            PairContact contact;
+            contact.i = candidates[k].i;
+            contact.j = candidates[k].j;
+            contact.geometry = candidate_geometry_[k];
+            while (old != previous_contacts_.end() && before(*old, candidates[k])) ++old;
+            if (old != previous_contacts_.end() && old->i == contact.i && old->j == contact.j)
+                contact.history_before = old->force.history;
+            contacts_[slot++] = contact;
+        }
     }
     const auto contact_count = static_cast<std::ptrdiff_t>(contacts_.size());
     timings_.touching_pairs += contact_count;

@@ -310,6 +310,7 @@ class Simulation {
     std::vector<CandidatePair> previous_candidates_;
     StepTimings timings_;
     std::vector<PairContact> contacts_, previous_contacts_;
+    std::vector<std::size_t> merge_offset_;  // per block of candidates: first contact slot
     std::vector<ContactGeometry> wall_geometry_;
     std::vector<ContactForce> wall_force_;
     std::vector<ContactHistory> wall_history_;
