@@ -336,13 +336,21 @@ TEST_F(PourResume, ResumedSummaryCountsEverySessionsWallTime) {
     const nlohmann::json straight = summary_of(*straight_);
     EXPECT_EQ(straight["resumed_at_step"], 0);
     EXPECT_EQ(straight["wall_time"], straight["session_wall_time"]);
-    const nlohmann::json resumed = summary_of(*interrupted_);
+    // A copy: ctest runs each test of the suite in a process of its own, so this one resumes
+    // for itself.
+    const auto copy = fresh_directory("wall_time");
+    std::filesystem::copy(*interrupted_, copy, std::filesystem::copy_options::recursive);
+    const std::string log = copy.string() + ".resume";
+    ASSERT_EQ(pour("--resume " + copy.string() + " --set run.max_steps=2400", log), 0)
+        << read_file(log);
+    const nlohmann::json resumed = summary_of(copy);
     ASSERT_EQ(resumed["resumed_at_step"], 1400) << resumed.dump(2);
     EXPECT_TRUE(resumed["wall_time_covers_every_session"].get<bool>());
-    const double first_session = io::read_checkpoint(*interrupted_ / "checkpoint.bin").wall_time -
+    const double first_session = io::read_checkpoint(copy / "checkpoint.bin").wall_time -
                                  resumed["session_wall_time"].get<double>();
     EXPECT_GT(first_session, 0.0);
     EXPECT_GT(resumed["wall_time"].get<double>(), resumed["session_wall_time"].get<double>());
+    std::filesystem::remove_all(copy);
 }
 
 // A version-1 file (the same layout without wall_time after the config) still resumes: the same
