@@ -364,14 +364,14 @@ int run_pour(const PourOptions& options) {
             const double wall = std::chrono::duration<double>(now - start).count();
             if (log.terminal() && now - last_refresh > std::chrono::milliseconds(500)) {
                 last_refresh = now;
-                log.transient(progress_line(s, wall, s.step_count()));
+                log.transient(progress_line(s, wall, s.step_count() - description.resumed_at_step));
             }
             if (s.time() >= next_percent) {
                 next_percent += percent;
                 if (log.terminal())
-                    log.file_only(progress_line(s, wall, s.step_count()));
+                    log.file_only(progress_line(s, wall, s.step_count() - description.resumed_at_step));
                 else
-                    log.line(progress_line(s, wall, s.step_count()));
+                    log.line(progress_line(s, wall, s.step_count() - description.resumed_at_step));
             }
         };
 
