@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <vector>
+
+#include "contact/cylinder_cylinder.hpp"
 
 namespace cylpack::analysis {
 namespace {
@@ -101,6 +104,93 @@ TEST(ScenarioFractions, CountsContactsWhosePointIsInTheSlab) {
     EXPECT_DOUBLE_EQ(f.band_band_parallel + f.band_band_skewed, f.band_band);
     EXPECT_NEAR(f.face_face + f.face_band + f.face_edge + f.band_band + f.band_edge + f.edge_edge,
                 1.0, 1e-15);
+}
+
+// Gap-tolerant CN against gaps set by hand: a stacked pair (faces g0 apart) and a side-by-side
+// pair (bands g0 apart) count as neighbours exactly for gaps above g0; the side-by-side pair
+// straddles the periodic x boundary, which must not matter.
+TEST(CoordinationWithinGap, CountsPairsExactlyFromTheirGap) {
+    const Cylinder c{0.005, 0.01};
+    const double g0 = 3e-5, width = 0.1;
+    const Quat up = quat_from_z_to({0, 0, 1});
+    const std::vector<Cylinder> shapes(4, c);
+    const std::vector<Pose> poses = {
+        {{0.05, 0.05, 0.005}, up},
+        {{0.05, 0.05, 0.015 + g0}, up},            // on 0, faces g0 apart
+        {{0.002, 0.02, 0.005}, up},                         // beside 3 across x = 0:
+        {{width + 0.002 - (0.01 + g0), 0.02, 0.005}, up}};  // centres 2 R + g0 apart
+    const Slab all{0.0, 1.0};
+    const std::vector<double> gaps = {0.0, 0.5 * g0, 0.99 * g0, 1.01 * g0, 3.0 * g0};
+    const std::vector<double> mean =
+        mean_coordination_within_gaps(shapes, poses, width, width, all, gaps);
+    ASSERT_EQ(mean.size(), gaps.size());
+    EXPECT_EQ(mean[0], 0.0);
+    EXPECT_EQ(mean[1], 0.0);
+    EXPECT_EQ(mean[2], 0.0);
+    EXPECT_EQ(mean[3], 1.0);  // every particle has its one partner
+    EXPECT_EQ(mean[4], 1.0);
+    // Only particles with their centre in the slab are averaged: 1 alone (partner 0).
+    EXPECT_EQ(mean_coordination_within_gaps(shapes, poses, width, width, {0.012, 1.0},
+                                            std::vector<double>{1.01 * g0})[0],
+              1.0);
+}
+
+// The candidate search misses no pair: on a random loose cloud, counts per gap equal an O(N^2)
+// loop over every pair at the minimum image with the same grown cylinders.
+TEST(CoordinationWithinGap, MatchesAllPairsBruteForce) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const double width = 0.06;
+    std::vector<Cylinder> shapes;
+    std::vector<Pose> poses;
+    for (int k = 0; k < 150; ++k) {
+        shapes.push_back({0.004 + 0.002 * unit(rng), 0.003 + 0.012 * unit(rng)});
+        const Vec3 axis = normalized(Vec3{unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5});
+        poses.push_back({{width * unit(rng), width * unit(rng), 0.05 * unit(rng)},
+                         quat_from_z_to(axis)});
+    }
+    const std::vector<double> gaps = {0.0, 5e-4, 2e-3};
+    const Slab slab{0.01, 0.04};
+    const std::vector<double> mean = mean_coordination_within_gaps(shapes, poses, width, width,
+                                                                   slab, gaps);
+    for (std::size_t g = 0; g < gaps.size(); ++g) {
+        std::vector<int> partners(shapes.size(), 0);
+        for (std::size_t i = 0; i < shapes.size(); ++i) {
+            for (std::size_t j = i + 1; j < shapes.size(); ++j) {
+                Vec3 d = poses[j].position - poses[i].position;
+                d.x -= width * std::round(d.x / width);
+                d.y -= width * std::round(d.y / width);
+                const Cylinder a{shapes[i].radius + 0.5 * gaps[g], shapes[i].length + gaps[g]};
+                const Cylinder b{shapes[j].radius + 0.5 * gaps[g], shapes[j].length + gaps[g]};
+                if (collide(a, poses[i], b, Pose{poses[i].position + d, poses[j].orientation})
+                        .touching) {
+                    ++partners[i];
+                    ++partners[j];
+                }
+            }
+        }
+        double sum = 0.0;
+        int members = 0;
+        for (std::size_t k = 0; k < shapes.size(); ++k) {
+            if (!slab.contains(poses[k].position.z)) continue;
+            sum += partners[k];
+            ++members;
+        }
+        ASSERT_GT(members, 0);
+        EXPECT_DOUBLE_EQ(mean[g], sum / members) << "gap " << gaps[g];
+        if (g > 0) {
+            EXPECT_GE(mean[g], mean[g - 1]);
+        }
+    }
+    EXPECT_GT(mean[2], mean[0]);  // the cloud is dense enough for the gaps to matter
+}
+
+TEST(CoordinationWithinGap, RefusesANegativeGap) {
+    const std::vector<Cylinder> shapes(1, Cylinder{0.005, 0.01});
+    const std::vector<Pose> poses(1, Pose{{0.01, 0.01, 0.01}, Quat{}});
+    EXPECT_THROW(mean_coordination_within_gaps(shapes, poses, 0.1, 0.1, {0.0, 1.0},
+                                               std::vector<double>{-1e-4}),
+                 std::invalid_argument);
 }
 
 }  // namespace

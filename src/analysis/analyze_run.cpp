@@ -178,6 +178,10 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) 
     const std::vector<Vec3> axes = axes_from_orientations(orientations);
 
     a.coordination = coordination_statistics(positions, run.contacts, a.slab);
+    std::vector<double> gaps;
+    for (int divisor : coordination_gap_divisors) gaps.push_back(d_p / divisor);
+    a.coordination_within_gap =
+        mean_coordination_within_gaps(p.shapes, p.poses, a.widths.x, a.widths.y, a.slab, gaps);
     a.scenarios = scenario_fractions(run.contacts, a.slab);
 
     // RDF out to min(5 units, half the box width): the minimum image holds no further.
@@ -280,6 +284,11 @@ nlohmann::ordered_json analysis_json(const RunAnalysis& a) {
                          {"rattler_count", cn.rattler_count},
                          {"count_by_coordination", cn.count_by_coordination},
                          {"fraction_by_coordination", cn.fraction_by_coordination}};
+    Json within = Json::object();
+    for (std::size_t k = 0; k < a.coordination_within_gap.size(); ++k)
+        within["dp_over_" + std::to_string(coordination_gap_divisors[k])] =
+            a.coordination_within_gap[k];
+    j["coordination"]["mean_within_gap"] = within;
     const ScenarioFractions& s = a.scenarios;
     j["scenarios"] = {{"total_contacts", s.total_contacts},
                       {"unlabelled_contacts", s.unlabelled_contacts},

@@ -18,6 +18,10 @@
 namespace cylpack::analysis {
 
 // Unset values take the paper's choices (DESIGN.md "Analysis"). Lengths in m unless named.
+// Gaps for the gap-tolerant <CN> (analysis.json coordination.mean_within_gap.dp_over_<k>):
+// d_p / 400, / 200, / 100, / 50, i.e. 0.25 % to 2 % of d_p.
+inline constexpr int coordination_gap_divisors[] = {400, 200, 100, 50};
+
 struct AnalysisOptions {
     std::optional<double> slab_bottom;  // default 2 d_p
     std::optional<double> slab_top;     // default H_max - 2 d_p
@@ -57,6 +61,9 @@ struct RunAnalysis {
     PorositySphericityPoint porosity_sphericity;
     ExcludedVolumeRatios excluded_volume;
     CoordinationStatistics coordination;
+    // <CN> counting pairs within d_p / divisor of touching (mean_coordination_within_gaps), for
+    // the divisors of coordination_gap_divisors.
+    std::vector<double> coordination_within_gap;
     ScenarioFractions scenarios;
     RadialDistribution rdf, rdf_local;
     OrientationStatistics orientation_slab, orientation_bottom_layer;

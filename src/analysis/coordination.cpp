@@ -3,8 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "contact/cylinder_cylinder.hpp"
+#include "engine/neighbor_grid.hpp"
 
 namespace cylpack::analysis {
 
@@ -105,6 +110,69 @@ ScenarioFractions scenario_fractions(std::span<const ContactRecord> contacts, Sl
         f.edge_edge = f.edge_edge_count / n;
     }
     return f;
+}
+
+std::vector<double> mean_coordination_within_gaps(std::span<const Cylinder> shapes,
+                                                  std::span<const Pose> poses, double width_x,
+                                                  double width_y, Slab slab,
+                                                  std::span<const double> gaps) {
+    if (shapes.size() != poses.size())
+        throw std::invalid_argument("mean_coordination_within_gaps: " +
+                                    std::to_string(shapes.size()) + " shapes for " +
+                                    std::to_string(poses.size()) + " poses");
+    double largest_gap = 0.0;
+    for (double gap : gaps) {
+        if (!(gap >= 0.0))
+            throw std::invalid_argument("mean_coordination_within_gaps: gap " +
+                                        std::to_string(gap) + " m; it must be >= 0");
+        largest_gap = std::max(largest_gap, gap);
+    }
+    const std::size_t n = poses.size();
+    std::vector<Vec3> positions(n);
+    std::vector<double> reach(n);
+    double top = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        positions[k] = poses[k].position;
+        reach[k] = bounding_radius(Cylinder{shapes[k].radius + 0.5 * largest_gap,
+                                            shapes[k].length + largest_gap});
+        top = std::max(top, positions[k].z + reach[k]);
+    }
+    // Candidates once, for the largest grown bodies; each gap then tests them all.
+    PeriodicBox box;
+    box.low = {0.0, 0.0, 0.0};
+    box.high = {width_x, width_y, top};
+    for (std::size_t k = 0; k < n; ++k) box.low.z = std::min(box.low.z, positions[k].z - reach[k]);
+    NeighborGrid grid;
+    grid.build(box, positions, reach, 0.0);
+    const std::vector<CandidatePair>& candidates = grid.pairs();
+    const auto candidate_count = static_cast<std::ptrdiff_t>(candidates.size());
+    const std::vector<int> members = particles_in_slab(positions, slab);
+
+    std::vector<double> means;
+    std::vector<std::uint8_t> touching(candidates.size());
+    for (double gap : gaps) {
+#pragma omp parallel for schedule(dynamic, 256)
+        for (std::ptrdiff_t k = 0; k < candidate_count; ++k) {
+            const CandidatePair pair = candidates[k];
+            const Vec3 x_i = positions[pair.i];
+            const Vec3 x_j = x_i + box.minimum_image(positions[pair.j] - x_i);
+            const Cylinder grown_i{shapes[pair.i].radius + 0.5 * gap, shapes[pair.i].length + gap};
+            const Cylinder grown_j{shapes[pair.j].radius + 0.5 * gap, shapes[pair.j].length + gap};
+            touching[k] = collide(grown_i, Pose{x_i, poses[pair.i].orientation}, grown_j,
+                                  Pose{x_j, poses[pair.j].orientation})
+                              .touching;
+        }
+        std::vector<int> partners(n, 0);
+        for (std::ptrdiff_t k = 0; k < candidate_count; ++k) {
+            if (!touching[k]) continue;
+            ++partners[candidates[k].i];
+            ++partners[candidates[k].j];
+        }
+        double sum = 0.0;
+        for (int k : members) sum += partners[static_cast<std::size_t>(k)];
+        means.push_back(members.empty() ? 0.0 : sum / static_cast<double>(members.size()));
+    }
+    return means;
 }
 
 }  // namespace cylpack::analysis

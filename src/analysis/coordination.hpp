@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "analysis/structure.hpp"
+#include "geometry/cylinder.hpp"
 
 namespace cylpack::analysis {
 
@@ -47,5 +48,19 @@ struct ScenarioFractions {
 };
 
 ScenarioFractions scenario_fractions(std::span<const ContactRecord> contacts, Slab slab);
+
+// <CN> counting the pairs that come within a gap of touching, for each gap (m, >= 0): the paper
+// does not say whether its CN allows one, and a bed of rods holds many neighbours just apart. A
+// pair counts where its two cylinders, each grown to radius R + gap/2 and length L + gap, touch
+// (the exact narrow phase): a gap of at most `gap` across two faces or two bands, somewhat more
+// across a rim, whose grown copy is not rounded. Pairs by the minimum image in the periodic x/y
+// box (widths), so the widths must hold twice the grown bodies' reach; mean over the particles
+// whose centre lies in the slab, as coordination_statistics. gap 0 counts what the narrow phase
+// counts in the packing as it stands. Throws std::invalid_argument for a negative gap or
+// mismatched sizes.
+std::vector<double> mean_coordination_within_gaps(std::span<const Cylinder> shapes,
+                                                  std::span<const Pose> poses, double width_x,
+                                                  double width_y, Slab slab,
+                                                  std::span<const double> gaps);
 
 }  // namespace cylpack::analysis
