@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/analyze_run.hpp"
 #include "io/config.hpp"
 #include "io/csv.hpp"
 
@@ -273,6 +274,16 @@ TEST_F(AnalyzeCommand, LatticeGivesTheHandKnownNumbers) {
     EXPECT_EQ(stacks.rows[1].fields[2], "16");
     // The RDF reaches half the box width at most (5 units of L would be beyond it).
     EXPECT_LE(j["rdf"]["r_max_over_min_dl"].get<double>() * l.length, 0.5 * l.width + 1e-12);
+}
+
+// The RDF holds the peak at the longer dimension: D = 6.67 L for L/D = 0.15 and L = 5.5 D for 5.5
+// lie beyond the default 5 units of min(D, L), so the reach grows to the longer one + 1.
+TEST(RdfReach, CoversTheLongerDimension) {
+    EXPECT_EQ(cylpack::analysis::rdf_reach_units(5.0, 1.0, 1.0), 5.0);
+    EXPECT_EQ(cylpack::analysis::rdf_reach_units(5.0, 1.0, 0.25), 5.0);
+    EXPECT_DOUBLE_EQ(cylpack::analysis::rdf_reach_units(5.0, 1.0, 0.15), 1.0 / 0.15 + 1.0);
+    EXPECT_DOUBLE_EQ(cylpack::analysis::rdf_reach_units(5.0, 1.0, 5.5), 6.5);
+    EXPECT_EQ(cylpack::analysis::rdf_reach_units(9.0, 1.0, 5.5), 9.0);
 }
 
 TEST_F(AnalyzeCommand, SlabBoundsFromTheCommandLine) {

@@ -184,9 +184,11 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) 
         mean_coordination_within_gaps(p.shapes, p.poses, a.widths.x, a.widths.y, a.slab, gaps);
     a.scenarios = scenario_fractions(run.contacts, a.slab);
 
-    // RDF out to min(5 units, half the box width): the minimum image holds no further.
+    // RDF out to max(5 units, the longer dimension + 1 unit), within half the box width: the
+    // minimum image holds no further.
     const double half_width = 0.5 * std::min(a.widths.x, a.widths.y);
-    RdfOptions rdf_options = paper_rdf_options(d_p, a.diameter, a.length, options.rdf_max_units);
+    RdfOptions rdf_options = paper_rdf_options(
+        d_p, a.diameter, a.length, rdf_reach_units(options.rdf_max_units, a.diameter, a.length));
     rdf_options.r_max =
         capped_r_max(rdf_options.r_min, rdf_options.r_max, rdf_options.bin_width, half_width);
     a.rdf = radial_distribution(positions, a.widths, a.slab, rdf_options);

@@ -22,10 +22,20 @@ namespace cylpack::analysis {
 // d_p / 400, / 200, / 100, / 50, i.e. 0.25 % to 2 % of d_p.
 inline constexpr int coordination_gap_divisors[] = {400, 200, 100, 50};
 
+// How far the RDF reaches, in units of min(D, L): the requested reach, or the longer dimension
+// plus one unit where that is further.
+inline double rdf_reach_units(double requested, double diameter, double length) {
+    const double longer = (diameter > length ? diameter : length) / (diameter < length ? diameter : length);
+    return requested > longer + 1.0 ? requested : longer + 1.0;
+}
+
 struct AnalysisOptions {
     std::optional<double> slab_bottom;  // default 2 d_p
     std::optional<double> slab_top;     // default H_max - 2 d_p
-    double rdf_max_units = 5.0;         // in units of min(D, L); capped at half the box width
+    // In units of min(D, L), raised to max(D, L)/min(D, L) + 1 where that is further (the peak at
+    // the longer dimension: D = 6.67 L at L/D = 0.15, L = 5.5 D at 5.5); capped at half the box
+    // width.
+    double rdf_max_units = 5.0;
     // Local RDF (Fig. 8c): a narrowed range at a finer bin. 0 = automatic: from 0.5 units to
     // max(D, L)/min(D, L) + 0.5 units, which holds the L, (L+D)/2 and D peaks of section 4.4.
     double local_rdf_min_units = 0.0;
