@@ -67,6 +67,28 @@ TEST(PourCommand, TinyRunWritesTheRunDirectory) {
     EXPECT_EQ(rows, 31u);
 }
 
+// A box at the config's limit (two bounding diameters: 28.3 mm at L/D = 1) is analysed: the
+// gap-tolerant CN is given only for the gaps whose grown cylinders the box holds twice over, here
+// d_p/400 and d_p/200 (four grown bounding radii: 28.35 and 28.43 mm <= 28.5 mm), not d_p/100
+// or d_p/50 (28.57 and 28.85 mm).
+TEST(PourCommand, NarrowBoxIsAnalysedWithTheGapsItHolds) {
+    const auto directory = fresh_directory("narrow");
+    const auto log = directory.string() + ".out";
+    ASSERT_EQ(run("--set particles.count=20 --set box.width_x=0.0285 --set box.width_y=0.0285 "
+                  "--set box.height=0.5 --set run.max_steps=300 --no-report --out " +
+                      directory.string(),
+                  log),
+              0)
+        << read_file(log);
+    const auto analysis = nlohmann::json::parse(read_file(directory / "analysis.json"));
+    const auto& within = analysis["coordination"]["mean_within_gap"];
+    EXPECT_TRUE(within.contains("dp_over_400")) << within.dump();
+    EXPECT_TRUE(within.contains("dp_over_200")) << within.dump();
+    EXPECT_FALSE(within.contains("dp_over_100")) << within.dump();
+    EXPECT_FALSE(within.contains("dp_over_50")) << within.dump();
+    std::filesystem::remove_all(directory);
+}
+
 // The contact network frames: as many lines as contacts.csv has rows, and every pair line no
 // longer than two bounding radii (a pair across the periodic boundary is drawn to the nearest
 // image of j, not across the box: the box is 3 cm wide, a contact 1.4 cm at most).

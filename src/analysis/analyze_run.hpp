@@ -72,8 +72,9 @@ struct RunAnalysis {
     ExcludedVolumeRatios excluded_volume;
     CoordinationStatistics coordination;
     // <CN> counting pairs within d_p / divisor of touching (mean_coordination_within_gaps), for
-    // the divisors of coordination_gap_divisors.
+    // the divisors of coordination_gap_divisors that the box is wide enough for.
     std::vector<double> coordination_within_gap;
+    std::vector<int> coordination_gap_divisors_used;  // the divisor of each entry above
     ScenarioFractions scenarios;
     RadialDistribution rdf, rdf_local;
     OrientationStatistics orientation_slab, orientation_bottom_layer;
