@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -121,18 +123,39 @@ TEST(CoordinationWithinGap, CountsPairsExactlyFromTheirGap) {
         {{width + 0.002 - (0.01 + g0), 0.02, 0.005}, up}};  // centres 2 R + g0 apart
     const Slab all{0.0, 1.0};
     const std::vector<double> gaps = {0.0, 0.5 * g0, 0.99 * g0, 1.01 * g0, 3.0 * g0};
-    const std::vector<double> mean =
+    const std::vector<std::optional<double>> mean =
         mean_coordination_within_gaps(shapes, poses, width, width, all, gaps);
     ASSERT_EQ(mean.size(), gaps.size());
-    EXPECT_EQ(mean[0], 0.0);
-    EXPECT_EQ(mean[1], 0.0);
-    EXPECT_EQ(mean[2], 0.0);
-    EXPECT_EQ(mean[3], 1.0);  // every particle has its one partner
-    EXPECT_EQ(mean[4], 1.0);
+    for (const std::optional<double>& m : mean) ASSERT_TRUE(m.has_value());
+    EXPECT_EQ(*mean[0], 0.0);
+    EXPECT_EQ(*mean[1], 0.0);
+    EXPECT_EQ(*mean[2], 0.0);
+    EXPECT_EQ(*mean[3], 1.0);  // every particle has its one partner
+    EXPECT_EQ(*mean[4], 1.0);
     // Only particles with their centre in the slab are averaged: 1 alone (partner 0).
-    EXPECT_EQ(mean_coordination_within_gaps(shapes, poses, width, width, {0.012, 1.0},
-                                            std::vector<double>{1.01 * g0})[0],
-              1.0);
+    const auto slab_only = mean_coordination_within_gaps(shapes, poses, width, width, {0.012, 1.0},
+                                                         std::vector<double>{1.01 * g0});
+    ASSERT_TRUE(slab_only[0].has_value());
+    EXPECT_EQ(*slab_only[0], 1.0);
+}
+
+// A gap is left without a value exactly where the grown cylinders' bounding radius r exceeds a
+// quarter of the box width: R = 5 mm, L = 10 mm grown by g/2 and g give r = (5 mm + g/2) sqrt 2,
+// so a 28.5 mm box holds g up to 2 (28.5 / (4 sqrt 2) - 5 mm) = 0.0771 mm.
+TEST(CoordinationWithinGap, GapsTheBoxCannotHoldHaveNoValue) {
+    const std::vector<Cylinder> shapes(2, Cylinder{0.005, 0.01});
+    const Quat up = quat_from_z_to({0, 0, 1});
+    // Stacked, faces 0.05 mm apart.
+    const std::vector<Pose> poses = {{{0.01, 0.01, 0.005}, up}, {{0.01, 0.01, 0.01505}, up}};
+    const double limit = 2.0 * (0.0285 / (4.0 * std::sqrt(2.0)) - 0.005);
+    const std::vector<double> gaps = {0.99 * limit, 1.01 * limit, 0.0};
+    const auto mean = mean_coordination_within_gaps(shapes, poses, 0.0285, 0.0285, {0.0, 1.0}, gaps);
+    ASSERT_EQ(mean.size(), 3u);
+    ASSERT_TRUE(mean[0].has_value());
+    EXPECT_EQ(*mean[0], 1.0);  // 0.0763 mm > 0.05 mm: neighbours
+    EXPECT_FALSE(mean[1].has_value());
+    ASSERT_TRUE(mean[2].has_value());
+    EXPECT_EQ(*mean[2], 0.0);
 }
 
 // The candidate search misses no pair: on a random loose cloud, counts per gap equal an O(N^2)
@@ -151,8 +174,9 @@ TEST(CoordinationWithinGap, MatchesAllPairsBruteForce) {
     }
     const std::vector<double> gaps = {0.0, 5e-4, 2e-3};
     const Slab slab{0.01, 0.04};
-    const std::vector<double> mean = mean_coordination_within_gaps(shapes, poses, width, width,
-                                                                   slab, gaps);
+    const std::vector<std::optional<double>> mean =
+        mean_coordination_within_gaps(shapes, poses, width, width, slab, gaps);
+    for (const std::optional<double>& m : mean) ASSERT_TRUE(m.has_value());
     for (std::size_t g = 0; g < gaps.size(); ++g) {
         std::vector<int> partners(shapes.size(), 0);
         for (std::size_t i = 0; i < shapes.size(); ++i) {
@@ -177,12 +201,12 @@ TEST(CoordinationWithinGap, MatchesAllPairsBruteForce) {
             ++members;
         }
         ASSERT_GT(members, 0);
-        EXPECT_DOUBLE_EQ(mean[g], sum / members) << "gap " << gaps[g];
+        EXPECT_DOUBLE_EQ(*mean[g], sum / members) << "gap " << gaps[g];
         if (g > 0) {
-            EXPECT_GE(mean[g], mean[g - 1]);
+            EXPECT_GE(*mean[g], *mean[g - 1]);
         }
     }
-    EXPECT_GT(mean[2], mean[0]);  // the cloud is dense enough for the gaps to matter
+    EXPECT_GT(*mean[2], *mean[0]);  // the cloud is dense enough for the gaps to matter
 }
 
 TEST(CoordinationWithinGap, RefusesANegativeGap) {

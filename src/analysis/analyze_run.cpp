@@ -178,24 +178,8 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) 
     const std::vector<Vec3> axes = axes_from_orientations(orientations);
 
     a.coordination = coordination_statistics(positions, run.contacts, a.slab);
-    // Only the gaps whose grown bodies the periodic box still holds twice over (a box at the
-    // config's limit of two bounding diameters holds none): the others are left out of
-    // analysis.json rather than counted with an ambiguous minimum image.
     std::vector<double> gaps;
-    double largest_radius = 0.0, largest_length = 0.0;
-    for (const Cylinder& c : p.shapes) {
-        largest_radius = std::max(largest_radius, c.radius);
-        largest_length = std::max(largest_length, c.length);
-    }
-    for (int divisor : coordination_gap_divisors) {
-        const double gap = d_p / divisor;
-        const double reach =
-            bounding_radius(Cylinder{largest_radius + 0.5 * gap, largest_length + gap});
-        if (4.0 * reach <= std::min(a.widths.x, a.widths.y)) {
-            gaps.push_back(gap);
-            a.coordination_gap_divisors_used.push_back(divisor);
-        }
-    }
+    for (int divisor : coordination_gap_divisors) gaps.push_back(d_p / divisor);
     a.coordination_within_gap =
         mean_coordination_within_gaps(p.shapes, p.poses, a.widths.x, a.widths.y, a.slab, gaps);
     a.scenarios = scenario_fractions(run.contacts, a.slab);
@@ -303,9 +287,11 @@ nlohmann::ordered_json analysis_json(const RunAnalysis& a) {
                          {"count_by_coordination", cn.count_by_coordination},
                          {"fraction_by_coordination", cn.fraction_by_coordination}};
     Json within = Json::object();
+    // Only the gaps the box holds (mean_coordination_within_gaps): the others are left out.
     for (std::size_t k = 0; k < a.coordination_within_gap.size(); ++k)
-        within["dp_over_" + std::to_string(a.coordination_gap_divisors_used[k])] =
-            a.coordination_within_gap[k];
+        if (a.coordination_within_gap[k])
+            within["dp_over_" + std::to_string(coordination_gap_divisors[k])] =
+                *a.coordination_within_gap[k];
     j["coordination"]["mean_within_gap"] = within;
     const ScenarioFractions& s = a.scenarios;
     j["scenarios"] = {{"total_contacts", s.total_contacts},

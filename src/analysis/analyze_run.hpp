@@ -71,10 +71,10 @@ struct RunAnalysis {
     PorositySphericityPoint porosity_sphericity;
     ExcludedVolumeRatios excluded_volume;
     CoordinationStatistics coordination;
-    // <CN> counting pairs within d_p / divisor of touching (mean_coordination_within_gaps), for
-    // the divisors of coordination_gap_divisors that the box is wide enough for.
-    std::vector<double> coordination_within_gap;
-    std::vector<int> coordination_gap_divisors_used;  // the divisor of each entry above
+    // <CN> counting pairs within d_p / divisor of touching, one entry per divisor of
+    // coordination_gap_divisors; empty where the box is too narrow for that gap
+    // (mean_coordination_within_gaps).
+    std::vector<std::optional<double>> coordination_within_gap;
     ScenarioFractions scenarios;
     RadialDistribution rdf, rdf_local;
     OrientationStatistics orientation_slab, orientation_bottom_layer;

@@ -112,32 +112,42 @@ ScenarioFractions scenario_fractions(std::span<const ContactRecord> contacts, Sl
     return f;
 }
 
-std::vector<double> mean_coordination_within_gaps(std::span<const Cylinder> shapes,
-                                                  std::span<const Pose> poses, double width_x,
-                                                  double width_y, Slab slab,
-                                                  std::span<const double> gaps) {
+std::vector<std::optional<double>> mean_coordination_within_gaps(
+    std::span<const Cylinder> shapes, std::span<const Pose> poses, double width_x, double width_y,
+    Slab slab, std::span<const double> gaps) {
     if (shapes.size() != poses.size())
         throw std::invalid_argument("mean_coordination_within_gaps: " +
                                     std::to_string(shapes.size()) + " shapes for " +
                                     std::to_string(poses.size()) + " poses");
-    double largest_gap = 0.0;
-    for (double gap : gaps) {
-        if (!(gap >= 0.0))
-            throw std::invalid_argument("mean_coordination_within_gaps: gap " +
-                                        std::to_string(gap) + " m; it must be >= 0");
-        largest_gap = std::max(largest_gap, gap);
-    }
     const std::size_t n = poses.size();
+    const auto grown = [&](std::size_t k, double gap) {
+        return Cylinder{shapes[k].radius + 0.5 * gap, shapes[k].length + gap};
+    };
+    // The gaps the box holds (NeighborGrid::build refuses a width below twice the largest
+    // cut-off, 2 x 2 bounding radii), and the largest of them, whose candidates serve them all.
+    std::vector<bool> held(gaps.size(), false);
+    double largest_gap = -1.0;
+    for (std::size_t g = 0; g < gaps.size(); ++g) {
+        if (!(gaps[g] >= 0.0))
+            throw std::invalid_argument("mean_coordination_within_gaps: gap " +
+                                        std::to_string(gaps[g]) + " m; it must be >= 0");
+        double largest_reach = 0.0;
+        for (std::size_t k = 0; k < n; ++k)
+            largest_reach = std::max(largest_reach, bounding_radius(grown(k, gaps[g])));
+        held[g] = 4.0 * largest_reach <= std::min(width_x, width_y);
+        if (held[g]) largest_gap = std::max(largest_gap, gaps[g]);
+    }
+    std::vector<std::optional<double>> means(gaps.size());
+    if (largest_gap < 0.0) return means;
+
     std::vector<Vec3> positions(n);
     std::vector<double> reach(n);
     double top = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
         positions[k] = poses[k].position;
-        reach[k] = bounding_radius(Cylinder{shapes[k].radius + 0.5 * largest_gap,
-                                            shapes[k].length + largest_gap});
+        reach[k] = bounding_radius(grown(k, largest_gap));
         top = std::max(top, positions[k].z + reach[k]);
     }
-    // Candidates once, for the largest grown bodies; each gap then tests them all.
     PeriodicBox box;
     box.low = {0.0, 0.0, 0.0};
     box.high = {width_x, width_y, top};
@@ -148,18 +158,17 @@ std::vector<double> mean_coordination_within_gaps(std::span<const Cylinder> shap
     const auto candidate_count = static_cast<std::ptrdiff_t>(candidates.size());
     const std::vector<int> members = particles_in_slab(positions, slab);
 
-    std::vector<double> means;
     std::vector<std::uint8_t> touching(candidates.size());
-    for (double gap : gaps) {
+    for (std::size_t g = 0; g < gaps.size(); ++g) {
+        if (!held[g]) continue;
+        const double gap = gaps[g];
 #pragma omp parallel for schedule(dynamic, 256)
         for (std::ptrdiff_t k = 0; k < candidate_count; ++k) {
             const CandidatePair pair = candidates[k];
             const Vec3 x_i = positions[pair.i];
             const Vec3 x_j = x_i + box.minimum_image(positions[pair.j] - x_i);
-            const Cylinder grown_i{shapes[pair.i].radius + 0.5 * gap, shapes[pair.i].length + gap};
-            const Cylinder grown_j{shapes[pair.j].radius + 0.5 * gap, shapes[pair.j].length + gap};
-            touching[k] = collide(grown_i, Pose{x_i, poses[pair.i].orientation}, grown_j,
-                                  Pose{x_j, poses[pair.j].orientation})
+            touching[k] = collide(grown(pair.i, gap), Pose{x_i, poses[pair.i].orientation},
+                                  grown(pair.j, gap), Pose{x_j, poses[pair.j].orientation})
                               .touching;
         }
         std::vector<int> partners(n, 0);
@@ -170,7 +179,7 @@ std::vector<double> mean_coordination_within_gaps(std::span<const Cylinder> shap
         }
         double sum = 0.0;
         for (int k : members) sum += partners[static_cast<std::size_t>(k)];
-        means.push_back(members.empty() ? 0.0 : sum / static_cast<double>(members.size()));
+        means[g] = members.empty() ? 0.0 : sum / static_cast<double>(members.size());
     }
     return means;
 }

@@ -1,6 +1,7 @@
 // Coordination number and contact-scenario fractions of a packing (paper section 4.3, Figs. 6-7).
 #pragma once
 
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -54,11 +55,12 @@ ScenarioFractions scenario_fractions(std::span<const ContactRecord> contacts, Sl
 // pair counts where its two cylinders, each grown to radius R + gap/2 and length L + gap, touch
 // (the exact narrow phase): a gap of at most `gap` across two faces or two bands, somewhat more
 // across a rim, whose grown copy is not rounded. Pairs by the minimum image in the periodic x/y
-// box (widths), so the widths must hold twice the grown bodies' reach; mean over the particles
-// whose centre lies in the slab, as coordination_statistics. gap 0 counts what the narrow phase
-// counts in the packing as it stands. Throws std::invalid_argument for a negative gap or
-// mismatched sizes.
-std::vector<double> mean_coordination_within_gaps(std::span<const Cylinder> shapes,
+// box (widths); a gap whose grown bodies the box does not hold twice over (the neighbour grid's
+// condition, width >= 4 bounding radii; a box at the config's limit of two bounding diameters
+// holds none) gets no value rather than an ambiguous count. Mean over the particles whose centre
+// lies in the slab, as coordination_statistics. gap 0 counts what the narrow phase counts in the
+// packing as it stands. Throws std::invalid_argument for a negative gap or mismatched sizes.
+std::vector<std::optional<double>> mean_coordination_within_gaps(std::span<const Cylinder> shapes,
                                                   std::span<const Pose> poses, double width_x,
                                                   double width_y, Slab slab,
                                                   std::span<const double> gaps);
