@@ -1,6 +1,7 @@
 // Every measure of the paper's section 4 on one run directory, and the files that record them.
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -25,8 +26,7 @@ inline constexpr int coordination_gap_divisors[] = {400, 200, 100, 50};
 // How far the RDF reaches, in units of min(D, L): the requested reach, or the longer dimension
 // plus one unit where that is further.
 inline double rdf_reach_units(double requested, double diameter, double length) {
-    const double longer = (diameter > length ? diameter : length) / (diameter < length ? diameter : length);
-    return requested > longer + 1.0 ? requested : longer + 1.0;
+    return std::max(requested, std::max(diameter, length) / std::min(diameter, length) + 1.0);
 }
 
 struct AnalysisOptions {

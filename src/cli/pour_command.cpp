@@ -362,16 +362,17 @@ int run_pour(const PourOptions& options) {
                 write_checkpoint(s, checkpoint_path);
             const auto now = std::chrono::steady_clock::now();
             const double wall = std::chrono::duration<double>(now - start).count();
+            const std::int64_t steps_this_session = s.step_count() - description.resumed_at_step;
             if (log.terminal() && now - last_refresh > std::chrono::milliseconds(500)) {
                 last_refresh = now;
-                log.transient(progress_line(s, wall, s.step_count() - description.resumed_at_step));
+                log.transient(progress_line(s, wall, steps_this_session));
             }
             if (s.time() >= next_percent) {
                 next_percent += percent;
                 if (log.terminal())
-                    log.file_only(progress_line(s, wall, s.step_count() - description.resumed_at_step));
+                    log.file_only(progress_line(s, wall, steps_this_session));
                 else
-                    log.line(progress_line(s, wall, s.step_count() - description.resumed_at_step));
+                    log.line(progress_line(s, wall, steps_this_session));
             }
         };
 
