@@ -23,7 +23,7 @@ import math
 import pathlib
 import sys
 
-from sweep_cases import cases_by_aspect_ratio
+from sweep_cases import cases_by_aspect_ratio, mean_std_se
 
 
 def value_at(document, dotted_key):
@@ -33,13 +33,6 @@ def value_at(document, dotted_key):
             return None
         node = node[part]
     return node if isinstance(node, (int, float)) else None
-
-
-def mean_std_se(values):
-    n = len(values)
-    mean = sum(values) / n
-    std = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1)) if n > 1 else float("nan")
-    return mean, std, std / math.sqrt(n) if n > 1 else float("nan")
 
 
 def main():

@@ -15,10 +15,9 @@ force gradient.
 import argparse
 import csv
 import json
-import math
 import sys
 
-from sweep_cases import cases_by_aspect_ratio
+from sweep_cases import cases_by_aspect_ratio, mean_std_se
 
 
 def slope(case):
@@ -47,10 +46,8 @@ def main():
     print(f"{'L/D':>6} {'n':>3} {'slope (m g per d_p)':>20} {'std':>7}")
     for aspect_ratio in sorted(cases):
         slopes = [slope(case) for case in cases[aspect_ratio]]
-        n = len(slopes)
-        mean = sum(slopes) / n
-        std = math.sqrt(sum((s - mean) ** 2 for s in slopes) / (n - 1)) if n > 1 else float("nan")
-        print(f"{aspect_ratio:6g} {n:3d} {mean:20.4f} {std:7.4f}")
+        mean, std, _ = mean_std_se(slopes)
+        print(f"{aspect_ratio:6g} {len(slopes):3d} {mean:20.4f} {std:7.4f}")
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ A case directory is ar<L/D> or ar<L/D>_r<k> (`cylpack sweep`'s names, docs/sweep
 name found in more than one sweep directory is taken once, from the first, so that a directory
 holding copies of another's cases can be read beside it.
 """
+import math
 import pathlib
 import re
 
@@ -23,3 +24,13 @@ def cases_by_aspect_ratio(sweep_dirs, required_file, lo=0.0, hi=float("inf")):
                 seen.add(case.name)
                 cases.setdefault(aspect_ratio, []).append(case)
     return cases
+
+
+def mean_std_se(values):
+    """Mean, sample standard deviation (n - 1) and standard error of the mean; nan for n < 2."""
+    n = len(values)
+    mean = sum(values) / n
+    if n < 2:
+        return mean, float("nan"), float("nan")
+    std = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
+    return mean, std, std / math.sqrt(n)
