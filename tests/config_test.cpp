@@ -362,6 +362,17 @@ TEST(ConfigValidation, OverlapLimitIsAFractionOfTheParticle) {
     EXPECT_TRUE(override_problems({"run.overlap_limit=0.1"}).empty());
 }
 
+TEST(ConfigValidation, LocalDampingIsAFractionBelowOneAndItsOnsetPositive) {
+    for (const auto* value : {"1", "1.5", "-0.1"}) {
+        expect_one_problem(override_problems({std::string("settling.local_damping=") + value}),
+                           {"settling.local_damping = ", value, "[0, 1)", "fraction of the force"});
+    }
+    EXPECT_TRUE(override_problems({"settling.local_damping=0"}).empty());
+    EXPECT_TRUE(override_problems({"settling.local_damping=0.7"}).empty());
+    expect_one_problem(override_problems({"settling.damping_onset=0"}),
+                       {"settling.damping_onset = 0", "> 0"});
+}
+
 TEST(ConfigValidation, NonFiniteNumbersAreRefused) {
     expect_one_problem(problems_of("[box]\nheight = inf\n"),
                        {"case.toml:2:", "box.height = inf", "not a finite number"});

@@ -503,6 +503,82 @@ TEST(EngineSettling, MovingBodyNeverSettles) {
     EXPECT_EQ(simulation.run().reason, StopReason::time_limit);
 }
 
+// ---- Local damping during settling (settling.local_damping, model/local_damping.hpp) ------
+
+// Falling freely, the windowed energy is far above the onset (0.2 m g d_p after 0.02 s), so the
+// damping stays off and the fall is the exact constant-acceleration one (velocity Verlet).
+TEST(EngineSettling, LocalDampingStaysOffAboveTheOnset) {
+    SimulationSettings settings = table2_settings();
+    settings.floor = false;
+    settings.max_time = 0.1;
+    settings.local_damping = 0.7;
+    settings.damping_onset = 1e-2;
+    Simulation simulation(settings);
+    simulation.add_particle(table2_shape(), {{0.1, 0.1, 1.5}, Quat{}});
+    bool ever_active = false;
+    const RunSummary summary =
+        simulation.run([&](const Simulation& s) { ever_active |= s.local_damping_active(); });
+    EXPECT_EQ(summary.reason, StopReason::time_limit);
+    EXPECT_FALSE(ever_active);
+    const double t = simulation.time();
+    EXPECT_NEAR(simulation.positions()[0].z, 1.5 - 0.5 * 9.81 * t * t, 1e-12);
+    EXPECT_NEAR(simulation.velocities()[0].z, -9.81 * t, 1e-12);
+}
+
+// With the damping on from the moment the window is full, a cylinder set down face first comes
+// to rest at the same static Hertz height as without it (the term vanishes at rest).
+TEST(EngineSettling, LocalDampingKeepsTheStaticRestHeight) {
+    SimulationSettings settings = table2_settings();
+    settings.max_time = 1.0;
+    settings.local_damping = 0.7;
+    settings.damping_onset = 1e9;
+    Simulation simulation(settings);
+    const Cylinder shape = table2_shape();
+    simulation.add_particle(shape, {{0.1, 0.1, 0.5 * shape.length + 1e-4}, Quat{}});
+    const RunSummary summary = simulation.run();
+    EXPECT_EQ(summary.reason, StopReason::settled);
+    EXPECT_TRUE(simulation.local_damping_active());
+    const double delta = static_wall_overlap(shape, simulation.settings().material, 9.81);
+    EXPECT_NEAR(simulation.positions()[0].z, 0.5 * shape.length - delta, 1e-3 * delta);
+    EXPECT_NE(simulation.settling_criterion().find("local damping 0.7"), std::string::npos);
+}
+
+// A small bed under the damping: 1 and 2 threads, and a run restored half-way, give the same
+// bits as one uninterrupted run (the on/off decision is part of the saved state).
+TEST(EngineDeterminism, LocalDampingKeepsThreadAndResumeBits) {
+    Config config = small_pour_config(50, 0.05, 0.1);
+    config.settling.local_damping = 0.3;
+    config.settling.damping_onset = 1e9;
+    const auto make = [&](int threads, std::int64_t max_steps) {
+        Config c = config;
+        c.run.max_steps = max_steps;
+        return make_pour(c, threads);
+    };
+    Simulation one = make(1, 600);
+    Simulation two = make(2, 600);
+    bool active = false;
+    one.run([&](const Simulation& s) { active |= s.local_damping_active(); });
+    two.run();
+    ASSERT_TRUE(active);
+    ASSERT_GT(one.pair_contacts().size() + one.progress().wall_contacts, 0u);
+    EXPECT_EQ(io::packing_csv(one), io::packing_csv(two));
+    EXPECT_EQ(io::contacts_csv(one), io::contacts_csv(two));
+
+    Simulation first = make(1, 300);
+    first.run();
+    Config rest = config;
+    rest.run.max_steps = 600;
+    TimeStepChoice choice = choose_time_step(rest);
+    SimulationSettings settings = simulation_settings(rest, choice);
+    settings.threads = 1;
+    Simulation resumed(settings);
+    resumed.restore(first.state());
+    resumed.run();
+    EXPECT_EQ(resumed.step_count(), 600);
+    EXPECT_EQ(io::packing_csv(one), io::packing_csv(resumed));
+    EXPECT_EQ(io::contacts_csv(one), io::contacts_csv(resumed));
+}
+
 // ---- Reproducer for the narrow phase (disabled: src/contact is another engineer's) ----------
 // Pair (1, 13) of the 60-particle pour above at dt = 2e-4 s, steps 4000 and 4001: the poses move
 // by ~2e-7 m and ~5e-5 rad, overlap and normal hardly change, yet the band-edge contact point

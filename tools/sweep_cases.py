@@ -27,9 +27,12 @@ def cases_by_aspect_ratio(sweep_dirs, required_file, lo=0.0, hi=float("inf")):
 
 
 def value_at(document, dotted_key):
-    """The number at a dotted key of a parsed JSON document ("packing.packing_density"), or None."""
+    """The number at a dotted key of a parsed JSON document ("packing.packing_density"), or None.
+
+    A key whose parts hold a dot themselves is given as a tuple of parts instead."""
     node = document
-    for part in dotted_key.split("."):
+    parts = dotted_key.split(".") if isinstance(dotted_key, str) else dotted_key
+    for part in parts:
         if not isinstance(node, dict) or part not in node:
             return None
         node = node[part]

@@ -11,8 +11,9 @@ z is nan. |z| below about 2 means that the difference is not resolved by these p
 two or three packings per group sigma itself is uncertain by tens of per cent.
 
 The scalars: packing density, mean coordination number, the same counting pairs within d_p/100
-of touching, the orientational order chi (analysis.json); the steps, the simulated time at the
-end and the largest overlap relative to d_p (summary.json).
+of touching, the orientational order chi, the face-edge and band-edge fractions of the contacts,
+the fractions of contact forces above 2 and below 0.2 times the mean (analysis.json); the steps,
+the simulated time at the end and the largest overlap relative to d_p (summary.json).
 
     python3 tools/sweep_difference.py A_DIR [A_DIR ...] --against B_DIR [B_DIR ...]
 """
@@ -24,11 +25,15 @@ import sys
 
 from sweep_cases import cases_by_aspect_ratio, value_at
 
-SCALARS = [  # file, dotted key, label, decimals
+SCALARS = [  # file, dotted key (a tuple where a part holds a dot), label, decimals
     ("analysis.json", "packing.packing_density", "density", 4),
     ("analysis.json", "coordination.mean", "<CN>", 3),
     ("analysis.json", "coordination.mean_within_gap.dp_over_100", "<CN> d_p/100", 3),
     ("analysis.json", "orientation.slab.chi", "chi", 3),
+    ("analysis.json", "scenarios.face-edge", "face-edge", 3),
+    ("analysis.json", "scenarios.band-edge", "band-edge", 3),
+    ("analysis.json", "forces.fraction_above_2_mean", "f > 2<f>", 3),
+    ("analysis.json", ("forces", "fraction_below_0.2_mean"), "f < 0.2<f>", 3),
     ("summary.json", "steps", "steps", 0),
     ("summary.json", "simulated_time", "t end (s)", 2),
     ("summary.json", "max_overlap_relative_to_equivalent_diameter", "max overlap/d_p", 4),
@@ -46,7 +51,8 @@ def read_values(documents, cases, file_name, key):
     for case in cases:
         value = value_at(documents[case][file_name], key)
         if value is None:
-            sys.exit(f"sweep_difference: {case / file_name}: no numeric key '{key}'")
+            name = key if isinstance(key, str) else ".".join(key)
+            sys.exit(f"sweep_difference: {case / file_name}: no numeric key '{name}'")
         values.append(float(value))
     return values
 

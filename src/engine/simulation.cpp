@@ -10,6 +10,7 @@
 #include <random>
 
 #include "contact/cylinder_cylinder.hpp"
+#include "model/local_damping.hpp"
 #include "io/config.hpp"
 
 namespace cylpack {
@@ -124,6 +125,8 @@ SimulationSettings simulation_settings(const Config& config, const TimeStepChoic
     settings.max_steps = config.run.max_steps;
     settings.kinetic_energy_threshold = config.settling.kinetic_energy_threshold;
     settings.hold_time = config.settling.hold_time;
+    settings.local_damping = config.settling.local_damping;
+    settings.damping_onset = config.settling.damping_onset;
     settings.max_relative_overlap = config.run.overlap_limit;
     settings.equivalent_diameter = config.particles.equivalent_diameter;
     return settings;
@@ -452,6 +455,7 @@ void Simulation::compute_forces() {
     }
     lap(timings_.contact_merge);
     const Vec3 gravity = settings_.gravity;
+    const double damping = local_damping_active() ? settings_.local_damping : 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
         Vec3 force = inertia_[p].mass * gravity + wall_force_[p].force_on_i;
@@ -466,6 +470,10 @@ void Simulation::compute_forces() {
                 force -= f.force_on_i;
                 torque += f.torque_on_j;
             }
+        }
+        if (damping > 0.0) {  // against the half-step velocities, as the kick will use them
+            force = locally_damped(force, velocity_[p], damping);
+            torque = locally_damped(torque, angular_velocity_[p], damping);
         }
         force_[p] = force;
         torque_[p] = torque;
@@ -574,12 +582,27 @@ bool Simulation::settling_held() const {
 
 double Simulation::windowed_relative_kinetic_energy() const { return settling_window_sum_; }
 
+bool Simulation::local_damping_active() const {
+    // Decided from the settling window as the last step left it: part of the saved state, so a
+    // resumed run decides the same. Off until the window is full (the pour has not begun).
+    return settings_.local_damping > 0.0 &&
+           settling_window_count_ >= static_cast<std::int64_t>(settling_window_.size()) &&
+           settling_window_sum_ < settings_.damping_onset;
+}
+
 std::string Simulation::settling_criterion() const {
-    return format("mean kinetic energy per particle, averaged over the last %zu steps (%.4g s), "
-                  "below %.3g m g d_p for %.4g s",
-                  settling_window_.size(),
-                  static_cast<double>(settling_window_.size()) * settings_.time_step,
-                  settings_.kinetic_energy_threshold, settings_.hold_time);
+    std::string text =
+        format("mean kinetic energy per particle, averaged over the last %zu steps (%.4g s), "
+               "below %.3g m g d_p for %.4g s",
+               settling_window_.size(),
+               static_cast<double>(settling_window_.size()) * settings_.time_step,
+               settings_.kinetic_energy_threshold, settings_.hold_time);
+    if (settings_.local_damping > 0.0) {
+        text += format("; local damping %.3g of each force and torque while that mean is below "
+                       "%.3g m g d_p",
+                       settings_.local_damping, settings_.damping_onset);
+    }
+    return text;
 }
 
 bool Simulation::settled_now() {

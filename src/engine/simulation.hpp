@@ -94,6 +94,10 @@ struct SimulationSettings {
     // rocking on the point contact law, contact points hopping between scenarios) that reset a
     // criterion on the instantaneous value; an avalanche, which lasts longer, still resets it.
     double settling_window_fraction = 0.2;
+    // Local damping (model/local_damping.hpp) of every particle's force and torque, applied
+    // while the windowed relative kinetic energy (complete window) is below damping_onset.
+    double local_damping = 0.0;
+    double damping_onset = 1e-2;
     double equivalent_diameter = 0.01;   // d_p, m: the settling scale m g d_p
     double max_relative_overlap = 0.75;  // of the smallest particle dimension: beyond, stop
     // Keep per candidate pair the direction that proved it separated, and test it first next
@@ -280,6 +284,8 @@ class Simulation {
     // The mean relative kinetic energy over the settling window (see SimulationSettings), and
     // the criterion in words for the run summary.
     double windowed_relative_kinetic_energy() const;
+    // Whether the next force computation applies settling.local_damping.
+    bool local_damping_active() const;
     std::string settling_criterion() const;
 
   private:

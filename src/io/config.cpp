@@ -33,6 +33,7 @@ constexpr NumericRange unbounded{};
 constexpr NumericRange aspect_ratio_range{0.05, 20.0, false, false};
 constexpr NumericRange poisson_range{-1.0, 0.5, true, true};
 constexpr NumericRange overlap_limit_range{0.0, 1.0, true, false};
+constexpr NumericRange damping_fraction_range{0.0, 1.0, false, true};
 
 using C = Config;
 using P = ParticleConfig;
@@ -116,6 +117,18 @@ const std::array key_table{
     KeyDescriptor{"settling.hold_time", "s",
                   "Simulated time the energy must stay below the threshold", non_negative, "",
                   field<&C::settling, &S::hold_time>()},
+    KeyDescriptor{"settling.local_damping", "-",
+                  "Local non-viscous damping alpha (Cundall; Yade's NewtonIntegrator damping): each "
+                  "component of a particle's force and torque is reduced by alpha times its "
+                  "magnitude against the velocity, only while the bed has formed (below "
+                  "damping_onset). It ends the bed's slow elastic breathing mode without moving a "
+                  "static equilibrium (docs/settling.md); 0 = contact damping alone",
+                  damping_fraction_range, "it removes that fraction of the force (1 would cancel it)",
+                  field<&C::settling, &S::local_damping>()},
+    KeyDescriptor{"settling.damping_onset", "-",
+                  "Windowed mean kinetic energy per particle, in units of m g d_p, below which "
+                  "local_damping acts (above it, during the pour, it is off)",
+                  positive, "", field<&C::settling, &S::damping_onset>()},
 
     KeyDescriptor{"output.directory", "-",
                   "Run directory; empty = runs/<timestamp> (--out overrides)", unbounded, "",

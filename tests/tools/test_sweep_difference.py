@@ -14,7 +14,9 @@ def write_case(directory, density, steps=1000, chi=0.5):
     directory.mkdir(parents=True)
     analysis = {"packing": {"packing_density": density},
                 "coordination": {"mean": 6.0, "mean_within_gap": {"dp_over_100": 7.0}},
-                "orientation": {"slab": {"chi": chi}}}
+                "orientation": {"slab": {"chi": chi}},
+                "scenarios": {"face-edge": 0.2, "band-edge": 0.4},
+                "forces": {"fraction_above_2_mean": 0.13, "fraction_below_0.2_mean": 0.17}}
     summary = {"steps": steps, "simulated_time": 2.5,
                "max_overlap_relative_to_equivalent_diameter": 0.03}
     (directory / "analysis.json").write_text(json.dumps(analysis))
