@@ -29,6 +29,11 @@
 // value is reset by every hop; the window averages them out, while an avalanche (0.05 s at
 // 100 x the threshold) still resets it.
 //
+// What a formed bed waits for before it settles is its lowest elastic mode, the column
+// breathing vertically at ~14 Hz with 2.5 % of critical damping (docs/settling.md);
+// settling.local_damping (model/local_damping.hpp) damps it once the windowed energy is below
+// settling.damping_onset (local_damping_active(), decided from the saved window).
+//
 // Stable ids: particles are never reordered in memory, so the id of a particle is its index and
 // the grid's sorted (i, j) order is the (id_i, id_j) order the history merge needs.
 #pragma once
@@ -96,7 +101,7 @@ struct SimulationSettings {
     double settling_window_fraction = 0.2;
     // Local damping (model/local_damping.hpp) of every particle's force and torque, applied
     // while the windowed relative kinetic energy (complete window) is below damping_onset.
-    double local_damping = 0.0;
+    double local_damping = 0.3;
     double damping_onset = 1e-2;
     double equivalent_diameter = 0.01;   // d_p, m: the settling scale m g d_p
     double max_relative_overlap = 0.75;  // of the smallest particle dimension: beyond, stop
@@ -263,7 +268,9 @@ class Simulation {
     const std::vector<Vec3>& angular_velocities() const { return angular_velocity_; }
     const std::vector<double>& radii() const { return radius_; }
     const std::vector<double>& lengths() const { return length_; }
-    const std::vector<Vec3>& forces() const { return force_; }    // total, gravity included
+    // Total force and torque on each particle, gravity included (locally damped where
+    // local_damping_active() was true when they were computed).
+    const std::vector<Vec3>& forces() const { return force_; }
     const std::vector<Vec3>& torques() const { return torque_; }
     const std::vector<RigidBodyInertia>& inertias() const { return inertia_; }
     // Touching pairs sorted by (i, j), and the floor contact of each particle (touching or not).

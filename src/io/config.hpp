@@ -76,7 +76,7 @@ struct InsertionConfig {
 struct SettlingConfig {
     double kinetic_energy_threshold = 1.0e-5;  // mean kinetic energy per particle / (m g d_p)
     double hold_time = 0.1;                    // s the threshold must hold
-    double local_damping = 0.0;                // alpha of the local damping, in [0, 1)
+    double local_damping = 0.3;                // alpha of the local damping, in [0, 1)
     double damping_onset = 1.0e-2;             // it acts below this windowed energy / (m g d_p)
 
     bool operator==(const SettlingConfig&) const = default;

@@ -6,9 +6,9 @@
 // as PFC's local damping and Yade's NewtonIntegrator(damping=...) apply it.
 //
 // Why cylpack has it: a poured bed ends in its lowest elastic mode, the whole column breathing
-// vertically (a quarter wave, 14 Hz for the default bed), which the contact dashpots damp only
-// at a few per cent of critical, so that waiting for it took 60 % of the default pour
-// (docs/settling.md). The term vanishes where the body is at rest or its force balanced, so
+// vertically (a quarter wave, 14 Hz for the default bed), which the contact dashpots damp at
+// only 2.5 % of critical, so that waiting for it took two thirds of the default pour's steps
+// and 70 % of its wall time (docs/settling.md). The term vanishes where the body is at rest or its force balanced, so
 // it does not move a static equilibrium; the engine applies it only once the bed has formed
 // (Simulation, settling.damping_onset).
 //
