@@ -6,15 +6,15 @@
 // as PFC's local damping and Yade's NewtonIntegrator(damping=...) apply it.
 //
 // Why cylpack has it: a poured bed ends in its lowest elastic mode, the whole column breathing
-// vertically (a quarter wave, 14 Hz for the default bed), which the contact dashpots damp at
-// only 2.5 % of critical, so that waiting for it took two thirds of the default pour's steps
-// and 70 % of its wall time (docs/settling.md). The term vanishes where the body is at rest or its force balanced, so
-// it does not move a static equilibrium; the engine applies it only once the bed has formed
-// (Simulation, settling.damping_onset).
+// vertically (a quarter wave, 14 Hz for a bed as deep as the default's), which the contact
+// dashpots damp at only 2.5 % of critical, so that waiting for it took three fifths of the
+// default pour's steps and 70 % of its wall time (docs/settling.md). The term vanishes where
+// the body is at rest or its force balanced, so it does not move a static equilibrium; the
+// engine applies it only once the bed has formed (Simulation, settling.damping_onset).
 //
 // On a linear spring (F = -k x) it softens the spring by (1 - alpha) while the body moves
 // towards equilibrium and stiffens it by (1 + alpha) while it moves away, so each half swing
-// shrinks the amplitude by sqrt((1 - alpha) / (1 + alpha)) (tests/model_test.cpp).
+// shrinks the amplitude by sqrt((1 - alpha) / (1 + alpha)) (tests/local_damping_test.cpp).
 #pragma once
 
 #include "geometry/vec.hpp"
