@@ -320,12 +320,18 @@ Config small_pour_config(std::int64_t count, double width, double height) {
     return config;
 }
 
-Simulation make_pour(const Config& config, int threads, double time_step = 0.0) {
+// The settings of a pour of this config on this many threads (the automatic step unless one is
+// given), and a simulation with its particles inserted.
+SimulationSettings pour_settings(const Config& config, int threads, double time_step = 0.0) {
     TimeStepChoice choice = choose_time_step(config);
     if (time_step > 0.0) choice.time_step = time_step;
     SimulationSettings settings = simulation_settings(config, choice);
     settings.threads = threads;
-    Simulation simulation(settings);
+    return settings;
+}
+
+Simulation make_pour(const Config& config, int threads, double time_step = 0.0) {
+    Simulation simulation(pour_settings(config, threads, time_step));
     simulation.insert_particles(config);
     return simulation;
 }
@@ -357,9 +363,7 @@ TEST(EngineDeterminism, SeparationCacheDoesNotChangeTheBits) {
     // without them takes the same steps to the bit; long enough that the pairs settle into
     // contact and near-contact, where the hints are kept and used.
     const Config config = small_pour_config(50, 0.05, 0.1);
-    TimeStepChoice choice = choose_time_step(config);
-    SimulationSettings settings = simulation_settings(config, choice);
-    settings.threads = 2;
+    SimulationSettings settings = pour_settings(config, 2);
     Simulation cached(settings);
     settings.separation_cache = false;
     Simulation plain(settings);
@@ -568,10 +572,7 @@ TEST(EngineDeterminism, LocalDampingKeepsThreadAndResumeBits) {
     first.run();
     Config rest = config;
     rest.run.max_steps = 600;
-    TimeStepChoice choice = choose_time_step(rest);
-    SimulationSettings settings = simulation_settings(rest, choice);
-    settings.threads = 1;
-    Simulation resumed(settings);
+    Simulation resumed(pour_settings(rest, 1));  // empty: restore() fills it
     resumed.restore(first.state());
     resumed.run();
     EXPECT_EQ(resumed.step_count(), 600);
