@@ -116,7 +116,8 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
 
     // A point in both bodies proves that they overlap, so that no f < 0 remains to be found; then
     // a rim pair can only hold the minimiser if its two rim circles come within the best depth of
-    // each other: at an edge-edge critical point P_i - P_j = f n, so |P_i - P_j| = depth <= best
+    // each other: at an edge-edge critical point P_i - P_j = f n, so |P_i - P_j| = depth <= best,
+    // with each point on the inner side of the other's rim plane and within its radius
     // (rim_crossing_possible).
     double witness_value = best.value;
     if (!overlap_proven) overlap_proven = overlap_witness(pair, best.normal);
@@ -148,9 +149,9 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
             const double within = best.value + pair.tie_margin;
             if (overlap_proven &&
                 !(rim_crossing_possible(rim_i, axis_i, cylinder_i.radius, rim_j, axis_j,
-                                        cylinder_j.radius, within) &&
+                                        cylinder_j.radius, sigma_j, within) &&
                   rim_crossing_possible(rim_j, axis_j, cylinder_j.radius, rim_i, axis_i,
-                                        cylinder_i.radius, within)))
+                                        cylinder_i.radius, sigma_i, within)))
                 continue;
             search_rim_pair(pair, sigma_i, sigma_j, best, overlap_proven);
             if (best.separated) return separated(best, hint);

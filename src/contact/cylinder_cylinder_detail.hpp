@@ -668,11 +668,29 @@ CYLPACK_HD bool overlap_witness_or_separation(const PairFrame& pair, BestDirecti
 // pair is given up as possible. Pieces are kept as the unit vectors of their ends, the middle of
 // one being their normalised sum, so that no angle (acos, cos, sin) is ever computed. Returns
 // false when no piece can come within best of circle j: the pair is then ruled out.
+//
+// The normal cones sharpen this. In the smooth edge-edge region n lies strictly inside the cone
+// of rim j at P_j, spanned by the outward face normal sigma_j a_j (outward_j = sigma_j) and the
+// outward radial r_j of P_j, both turned: -n = (P_j - P_i) / f has (P_j - P_i).sigma_j a_j > 0 and
+// (P_j - P_i).r_j > 0. The first says that P_i lies strictly on the inner side of rim j's plane
+// (P_j lies in it): sigma_j z < 0. The second, (P_i - c_j).r_j < R_j, with |P_i - P_j| <= best,
+// bounds P_i's distance rho from axis j: if rho > R_j, the angle psi between P_i's radial and r_j
+// has rho cos psi < R_j, so best^2 >= |P_i - P_j|^2 >= rho^2 + R_j^2 - 2 R_j rho cos psi > rho^2 -
+// R_j^2, i.e. rho < sqrt(R_j^2 + best^2) < R_j + best^2 / R_j. Both z and rho are 1-Lipschitz in
+// the point, so a piece is also ruled out where its middle has sigma_j z > chord or rho > R_j +
+// best^2 / R_j + chord, and the arc is only the inner half of the slab (sigma_j z in [-best, 0]).
+// Where the critical point sits on the boundary of the region (n a face normal or a band normal
+// of either body) the band circles and the face candidates find it, not the rim search. On the
+// settled default bed this rules out 1,621 of the 6,322 rim-pair searches, none of which changed
+// a depth, normal or point (bench/README.md).
 inline constexpr int rim_crossing_levels = 4;
 
 CYLPACK_HD bool rim_crossing_possible(Vec3 centre_i, Vec3 axis_i, double radius_i, Vec3 centre_j,
-                                      Vec3 axis_j, double radius_j, double best) {
+                                      Vec3 axis_j, double radius_j, double outward_j, double best) {
     const double height = dot(axis_j, centre_i - centre_j);
+    // Rounding slack on the cone tests: they only rule out, so slack errs on "possible".
+    const double slack = 1e-12 * (radius_i + radius_j);
+    const double rho_limit = radius_j + best * best / radius_j + slack;
     const Vec3 w = reject(axis_j, axis_i);
     const double s = norm(w);
     const double amplitude = radius_i * s;
@@ -680,10 +698,12 @@ CYLPACK_HD bool rim_crossing_possible(Vec3 centre_i, Vec3 axis_i, double radius_
     // R_i of the centre's (this rules out nested coplanar rims of stacked disks).
     const Vec3 centre_from_j = centre_i - centre_j;
     const double centre_rho = norm(centre_from_j - dot(centre_from_j, axis_j) * axis_j);
-    if (centre_rho + radius_i < radius_j - best || centre_rho - radius_i > radius_j + best)
-        return false;
-    if (amplitude <= 1e-9 * radius_i) return std::fabs(height) <= best + amplitude;
-    const double c_lo = (-best - height) / amplitude, c_hi = (best - height) / amplitude;
+    if (centre_rho + radius_i < radius_j - best || centre_rho - radius_i > rho_limit) return false;
+    if (amplitude <= 1e-9 * radius_i)
+        return std::fabs(height) <= best + amplitude && outward_j * height <= amplitude + slack;
+    // The inner half of the slab: sigma_j z in [-best, 0] (with the slack).
+    const double z_lo = outward_j > 0.0 ? -best : -slack, z_hi = outward_j > 0.0 ? slack : best;
+    const double c_lo = (z_lo - height) / amplitude, c_hi = (z_hi - height) / amplitude;
     if (c_lo > 1.0 || c_hi < -1.0) return false;
     // The arc phi in [phi_1, phi_2] (0 <= phi_1 <= phi_2 <= pi), its ends as (cos, sin).
     const double cos_1 = lesser(c_hi, 1.0), cos_2 = greater(c_lo, -1.0);
@@ -718,8 +738,10 @@ CYLPACK_HD bool rim_crossing_possible(Vec3 centre_i, Vec3 axis_i, double radius_
         const double gap = std::sqrt(z * z + (rho - radius_j) * (rho - radius_j));
         const double dc = piece.c0 - cm, ds = piece.s0 - sm;
         const double reach = radius_i * std::sqrt(dc * dc + ds * ds);  // chord to either end
-        if (gap - reach > best) continue;
-        if (gap <= best || piece.level == rim_crossing_levels) return true;
+        if (gap - reach > best || outward_j * z - reach > slack || rho - reach > rho_limit) continue;
+        if ((gap <= best && outward_j * z <= slack && rho <= rho_limit) ||
+            piece.level == rim_crossing_levels)
+            return true;
         stack[top++] = {cm, sm, piece.c1, piece.s1, piece.side, piece.level + 1};
         stack[top++] = {piece.c0, piece.s0, cm, sm, piece.side, piece.level + 1};
     }
