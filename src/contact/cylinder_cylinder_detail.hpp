@@ -738,7 +738,8 @@ CYLPACK_HD bool rim_crossing_possible(Vec3 centre_i, Vec3 axis_i, double radius_
         const double gap = std::sqrt(z * z + (rho - radius_j) * (rho - radius_j));
         const double dc = piece.c0 - cm, ds = piece.s0 - sm;
         const double reach = radius_i * std::sqrt(dc * dc + ds * ds);  // chord to either end
-        if (gap - reach > best || outward_j * z - reach > slack || rho - reach > rho_limit) continue;
+        if (gap - reach > best || outward_j * z - reach > slack || rho - reach > rho_limit)
+            continue;
         if ((gap <= best && outward_j * z <= slack && rho <= rho_limit) ||
             piece.level == rim_crossing_levels)
             return true;
