@@ -331,29 +331,43 @@ void Simulation::compute_forces() {
         candidate_hint_.assign(candidates.size(), SeparationHint{});
     lap(timings_.neighbor_search);
 
-    // 3. Narrow phase per candidate, each into its own slot, with the pair's separation hint
-    // (which cannot change the result, only skip the search).
-    candidate_geometry_.resize(candidates.size());
+    // 3. Narrow phase per candidate, with the pair's separation hint (which cannot change the
+    // result, only skip the search), in blocks of candidates taken dynamically by the threads.
+    // Each block writes its touching pairs, in candidate order, packed at the front of its own
+    // stretch of touching_: the merge below then reads them sequentially instead of picking ~1
+    // in 16 out of a per-candidate array (a rod bed has ~60 candidates per particle), which was
+    // a cache miss per contact.
+    constexpr std::ptrdiff_t narrow_block = 256;
+    const std::ptrdiff_t block_count = (candidate_count + narrow_block - 1) / narrow_block;
+    touching_.resize(candidates.size());
+    merge_offset_.assign(static_cast<std::size_t>(block_count) + 1, 0);
     const bool use_hints = settings_.separation_cache;
     std::int64_t cached_separations = 0;
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads_) \
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) \
     reduction(+ : cached_separations)
-    for (std::ptrdiff_t k = 0; k < candidate_count; ++k) {
-        const CandidatePair pair = candidates[k];
-        const Vec3 x_i = position_[pair.i];
-        const Vec3 x_j = x_i + box.minimum_image(position_[pair.j] - x_i);
-        SeparationHint& hint = candidate_hint_[k];
-        const SeparationHint before = hint;
-        candidate_geometry_[k] = collide(Cylinder{radius_[pair.i], length_[pair.i]},
-                                         Pose{x_i, orientation_[pair.i]},
-                                         Cylinder{radius_[pair.j], length_[pair.j]},
-                                         Pose{x_j, orientation_[pair.j]}, hint);
-        if (!use_hints) hint = SeparationHint{};
-        // A nonzero hint left as it was proved the separation (or the bounding spheres were
-        // apart); counted for the diagnostics only.
-        if ((before.x != 0.0f || before.y != 0.0f || before.z != 0.0f) && before.x == hint.x &&
-            before.y == hint.y && before.z == hint.z)
-            ++cached_separations;
+    for (std::ptrdiff_t b = 0; b < block_count; ++b) {
+        const std::ptrdiff_t first = b * narrow_block;
+        const std::ptrdiff_t end = std::min(candidate_count, first + narrow_block);
+        std::ptrdiff_t packed = first;
+        for (std::ptrdiff_t k = first; k < end; ++k) {
+            const CandidatePair pair = candidates[k];
+            const Vec3 x_i = position_[pair.i];
+            const Vec3 x_j = x_i + box.minimum_image(position_[pair.j] - x_i);
+            SeparationHint& hint = candidate_hint_[k];
+            const SeparationHint before = hint;
+            const ContactGeometry geometry = collide(Cylinder{radius_[pair.i], length_[pair.i]},
+                                                     Pose{x_i, orientation_[pair.i]},
+                                                     Cylinder{radius_[pair.j], length_[pair.j]},
+                                                     Pose{x_j, orientation_[pair.j]}, hint);
+            if (geometry.touching) touching_[packed++] = {pair.i, pair.j, geometry};
+            if (!use_hints) hint = SeparationHint{};
+            // A nonzero hint left as it was proved the separation (or the bounding spheres were
+            // apart); counted for the diagnostics only.
+            if ((before.x != 0.0f || before.y != 0.0f || before.z != 0.0f) &&
+                before.x == hint.x && before.y == hint.y && before.z == hint.z)
+                ++cached_separations;
+        }
+        merge_offset_[b + 1] = static_cast<std::size_t>(packed - first);
     }
     lap(timings_.narrow_phase);
     ++timings_.force_computations;
@@ -361,44 +375,35 @@ void Simulation::compute_forces() {
     timings_.cached_separations += cached_separations;
 
     // Touching pairs in (i, j) order, with the history of the same pair from the last step
-    // (both arrays sorted by (i, j)). In blocks of candidates, in parallel: each block counts its
-    // touching pairs, a prefix sum places them, and each block merges its stretch of the sorted
-    // candidates with the previous contacts from the first one not below its first pair. Every
-    // contact lands in the same slot with the same history whatever the blocks and threads.
+    // (both arrays sorted by (i, j)). A prefix sum over the blocks places their touching pairs,
+    // and each block merges them with the previous contacts from the first one not below its
+    // first pair, in parallel. Every contact lands in the same slot with the same history
+    // whatever the blocks and threads (Chrono DEM-Engine style).
     std::swap(contacts_, previous_contacts_);
-    constexpr std::ptrdiff_t merge_block = 2048;
-    const std::ptrdiff_t block_count = (candidate_count + merge_block - 1) / merge_block;
-    merge_offset_.assign(static_cast<std::size_t>(block_count) + 1, 0);
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (std::ptrdiff_t b = 0; b < block_count; ++b) {
-        const std::ptrdiff_t end = std::min(candidate_count, (b + 1) * merge_block);
-        std::size_t touching = 0;
-        for (std::ptrdiff_t k = b * merge_block; k < end; ++k)
-            touching += candidate_geometry_[k].touching ? 1 : 0;
-        merge_offset_[b + 1] = touching;
-    }
     for (std::ptrdiff_t b = 0; b < block_count; ++b) merge_offset_[b + 1] += merge_offset_[b];
     contacts_.resize(merge_offset_[block_count]);
-    const auto before = [](const PairContact& c, const CandidatePair& p) {
+    const auto before = [](const PairContact& c, const TouchingPair& p) {
         return c.i < p.i || (c.i == p.i && c.j < p.j);
     };
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t b = 0; b < block_count; ++b) {
-        const std::ptrdiff_t first = b * merge_block;
-        const std::ptrdiff_t end = std::min(candidate_count, first + merge_block);
+        const std::size_t count_in_block = merge_offset_[b + 1] - merge_offset_[b];
+        if (count_in_block == 0) continue;
+        const TouchingPair* packed = touching_.data() + b * narrow_block;
         std::size_t slot = merge_offset_[b];
         auto old = std::lower_bound(previous_contacts_.begin(), previous_contacts_.end(),
-                                    candidates[first], before);
-        for (std::ptrdiff_t k = first; k < end; ++k) {
-            if (!candidate_geometry_[k].touching) continue;
-            PairContact contact;
-            contact.i = candidates[k].i;
-            contact.j = candidates[k].j;
-            contact.geometry = candidate_geometry_[k];
-            while (old != previous_contacts_.end() && before(*old, candidates[k])) ++old;
-            if (old != previous_contacts_.end() && old->i == contact.i && old->j == contact.j)
-                contact.history_before = old->force.history;
-            contacts_[slot++] = contact;
+                                    packed[0], before);
+        for (std::size_t t = 0; t < count_in_block; ++t) {
+            const TouchingPair& pair = packed[t];
+            PairContact& contact = contacts_[slot++];
+            contact.i = pair.i;
+            contact.j = pair.j;
+            contact.geometry = pair.geometry;
+            while (old != previous_contacts_.end() && before(*old, pair)) ++old;
+            contact.history_before = old != previous_contacts_.end() && old->i == pair.i &&
+                                             old->j == pair.j
+                                         ? old->force.history
+                                         : ContactHistory{};
         }
     }
     const auto contact_count = static_cast<std::ptrdiff_t>(contacts_.size());

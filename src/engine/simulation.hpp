@@ -5,9 +5,9 @@
 //   1. first_half_step of every particle with the forces of the last step; x/y wrapped into the
 //      periodic box (contact history is keyed by ids, so a wrap does not disturb it);
 //   2. the neighbour grid is rebuilt only when some particle has moved more than skin / 2;
-//   3. narrow phase of every candidate pair (j taken at the minimum image of x_j - x_i) into a
-//      per-candidate buffer, in parallel; then one serial pass keeps the touching pairs, in the
-//      grid's (i, j) order, and merges the previous step's sorted contact array into it to carry
+//   3. narrow phase of every candidate pair (j taken at the minimum image of x_j - x_i), in
+//      parallel blocks that pack their touching pairs; then the touching pairs are placed in the
+//      grid's (i, j) order and merged with the previous step's sorted contact array to carry
 //      each surviving contact's tangential history (Chrono DEM-Engine style); contacts that ended
 //      drop their history;
 //   4. the contact law of every contact (and of every particle against the floor), in parallel,
@@ -316,7 +316,13 @@ class Simulation {
     // Contacts.
     NeighborGrid grid_;
     double skin_ = 0.0;
-    std::vector<ContactGeometry> candidate_geometry_;  // one per candidate pair
+    // A touching candidate pair as the narrow phase leaves it for the merge.
+    struct TouchingPair {
+        std::int32_t i, j;
+        ContactGeometry geometry;
+    };
+    // Per block of candidates, its touching pairs packed at the front of the block's stretch.
+    std::vector<TouchingPair> touching_;
     // Per candidate pair, the direction that proved it separated at its last narrow phase (zero
     // where none did), carried across rebuilds by (i, j); see SimulationSettings.
     std::vector<detail::SeparationHint> candidate_hint_, previous_hint_;
