@@ -49,25 +49,28 @@ inline constexpr double hint_margin_fraction = 1e-9;
 
 }  // namespace detail
 
-// Contact between cylinder i at pose_i and cylinder j at pose_j; normal from i towards j, overlap
-// the penetration depth (m), point midway between the deepest points (contact_geometry.hpp).
+// collide (below): contact between cylinder i at pose_i and cylinder j at pose_j; normal from i
+// towards j, overlap the penetration depth (m), point midway between the deepest points
+// (contact_geometry.hpp).
 // hint: the caller's memory for this pair (temporal coherence). On entry a nonzero hint is tried
 // first as a separating direction; on return it holds the direction that proved the pair
 // separated, or zero where the pair touches. Bounding spheres apart leave it as it was. The
 // result does not depend on the hint (detail::hint_margin_fraction).
-CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_i,
-                                   const Cylinder& cylinder_j, const Pose& pose_j,
-                                   SeparationHint& hint) {
+//
+// collide_with_axes is the same with each pose given as its centre and unit axis, the
+// normalized(axis(pose)) that collide computes (a caller that meets each particle in many pairs
+// computes it once per particle: the same bits).
+CYLPACK_HD ContactGeometry collide_with_axes(const Cylinder& cylinder_i, Vec3 centre_i,
+                                             Vec3 unit_axis_i, const Cylinder& cylinder_j,
+                                             Vec3 centre_j, Vec3 unit_axis_j,
+                                             SeparationHint& hint) {
     using namespace detail;
-    const Vec3 offset = pose_j.position - pose_i.position;
+    const Vec3 offset = centre_j - centre_i;
     const double reach = bounding_radius(cylinder_i) + bounding_radius(cylinder_j);
     if (norm_squared(offset) > reach * reach) return {};
 
     const double size = cylinder_i.radius + cylinder_j.radius + cylinder_i.length + cylinder_j.length;
-    // Axes renormalised: a quaternion's rounding leaves |a| - 1 ~ 1e-16, which the face candidates
-    // would otherwise turn into a spurious overlap.
-    const PairFrame pair{cylinder_i, cylinder_j, normalized(axis(pose_i)), normalized(axis(pose_j)),
-                         offset, 1e-14 * size};
+    const PairFrame pair{cylinder_i, cylinder_j, unit_axis_i, unit_axis_j, offset, 1e-14 * size};
     const Vec3 axis_i = pair.axis_i, axis_j = pair.axis_j;
     if (hint.x != 0.0f || hint.y != 0.0f || hint.z != 0.0f) {
         const Vec3 n = normalized(Vec3{hint.x, hint.y, hint.z});
@@ -166,7 +169,7 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
     result.normal = n;
     const Feature feature_i = feature_of(n, axis_i);
     const Feature feature_j = feature_of(n, axis_j);
-    const Vec3 x_i = pose_i.position, x_j = pose_j.position;
+    const Vec3 x_i = centre_i, x_j = centre_j;
     const double overlap = best.value;
     // The exact class picks the contact-point formula; the reported label is overlap-relative
     // (reported_scenario).
@@ -232,6 +235,18 @@ CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_
         }
     }
     return result;
+}
+
+CYLPACK_HD ContactGeometry collide(const Cylinder& cylinder_i, const Pose& pose_i,
+                                   const Cylinder& cylinder_j, const Pose& pose_j,
+                                   SeparationHint& hint) {
+    const Vec3 offset = pose_j.position - pose_i.position;
+    const double reach = bounding_radius(cylinder_i) + bounding_radius(cylinder_j);
+    if (norm_squared(offset) > reach * reach) return {};
+    // Axes renormalised: a quaternion's rounding leaves |a| - 1 ~ 1e-16, which the face candidates
+    // would otherwise turn into a spurious overlap.
+    return collide_with_axes(cylinder_i, pose_i.position, normalized(axis(pose_i)), cylinder_j,
+                             pose_j.position, normalized(axis(pose_j)), hint);
 }
 
 // The same without memory between calls.

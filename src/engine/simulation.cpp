@@ -337,6 +337,11 @@ void Simulation::compute_forces() {
     // stretch of touching_: the merge below then reads them sequentially instead of picking ~1
     // in 16 out of a per-candidate array (a rod bed has ~60 candidates per particle), which was
     // a cache miss per contact.
+    // Each particle's unit axis once, as collide() would compute it for every pair it is in.
+    unit_axis_.resize(count);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (std::ptrdiff_t p = 0; p < signed_count; ++p)
+        unit_axis_[p] = normalized(axis(Pose{position_[p], orientation_[p]}));
     constexpr std::ptrdiff_t narrow_block = 256;
     const std::ptrdiff_t block_count = (candidate_count + narrow_block - 1) / narrow_block;
     touching_.resize(candidates.size());
@@ -355,10 +360,9 @@ void Simulation::compute_forces() {
             const Vec3 x_j = x_i + box.minimum_image(position_[pair.j] - x_i);
             SeparationHint& hint = candidate_hint_[k];
             const SeparationHint before = hint;
-            const ContactGeometry geometry = collide(Cylinder{radius_[pair.i], length_[pair.i]},
-                                                     Pose{x_i, orientation_[pair.i]},
-                                                     Cylinder{radius_[pair.j], length_[pair.j]},
-                                                     Pose{x_j, orientation_[pair.j]}, hint);
+            const ContactGeometry geometry = collide_with_axes(
+                Cylinder{radius_[pair.i], length_[pair.i]}, x_i, unit_axis_[pair.i],
+                Cylinder{radius_[pair.j], length_[pair.j]}, x_j, unit_axis_[pair.j], hint);
             if (geometry.touching) touching_[packed++] = {pair.i, pair.j, geometry};
             if (!use_hints) hint = SeparationHint{};
             // A nonzero hint left as it was proved the separation (or the bounding spheres were

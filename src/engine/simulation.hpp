@@ -316,6 +316,7 @@ class Simulation {
     // Contacts.
     NeighborGrid grid_;
     double skin_ = 0.0;
+    std::vector<Vec3> unit_axis_;  // per particle, this step's normalized(axis(pose))
     // A touching candidate pair as the narrow phase leaves it for the merge.
     struct TouchingPair {
         std::int32_t i, j;
