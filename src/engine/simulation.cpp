@@ -429,9 +429,13 @@ void Simulation::compute_forces() {
     const bool floor = settings_.floor;
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
-        wall_geometry_[p] = floor ? collide(Cylinder{radius_[p], length_[p]},
-                                            Pose{position_[p], orientation_[p]}, floor_plane_)
-                                  : ContactGeometry{};
+        // A centre higher above the floor than the bounding radius (with a margin far above the
+        // rounding of collide's support extent) cannot touch it: collide would say so.
+        const bool near_floor =
+            floor && position_[p].z - floor_plane_.point.z <= (1.0 + 1e-9) * bounding_radius_[p];
+        wall_geometry_[p] = near_floor ? collide(Cylinder{radius_[p], length_[p]},
+                                                 Pose{position_[p], orientation_[p]}, floor_plane_)
+                                       : ContactGeometry{};
         if (wall_geometry_[p].touching) {
             const BodyState body{position_[p], velocity_[p], angular_velocity_[p],
                                  inertia_[p].mass, radius_[p]};

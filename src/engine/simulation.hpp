@@ -303,7 +303,7 @@ class Simulation {
 
     SimulationSettings settings_;
     int threads_ = 1;
-    Plane floor_plane_{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};
+    Plane floor_plane_{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};  // normal +z (the floor pre-check)
 
     // Particle state, structure of arrays.
     std::vector<std::int64_t> id_;
