@@ -69,6 +69,9 @@ std::unique_ptr<Simulation> make_bed_simulation(const Bed& b, int threads, bool 
     settings.threads = threads;
     settings.separation_cache = separation_cache;
     settings.max_time = 1e9;
+    // CYLPACK_BED_SKIN (m): the Verlet skin instead of the engine's default (the contacts, and
+    // so the bits, do not depend on it; only the candidate count and the rebuilds do).
+    if (const char* skin = std::getenv("CYLPACK_BED_SKIN")) settings.skin = std::atof(skin);
     auto simulation = std::make_unique<Simulation>(settings);
     const io::RunPacking& p = b.packing;
     for (int tx = 0; tx < b.tile; ++tx)

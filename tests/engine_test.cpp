@@ -385,6 +385,45 @@ TEST(EngineDeterminism, SeparationCacheDoesNotChangeTheBits) {
     EXPECT_EQ(io::contacts_csv(cached), io::contacts_csv(plain));
 }
 
+TEST(EngineDeterminism, SkinDoesNotChangeTheBits) {
+    // The Verlet skin only decides which separated pairs are candidates (every pair whose
+    // bounding spheres can meet before the next rebuild is one), so the skin chosen at each
+    // rebuild from the fastest particle, and fixed wide and narrow skins, take the same steps to
+    // the bit. Long enough that the bed forms and the chosen skin shrinks below the wide one
+    // (fewer candidates per step), which the comparison checks, so that it compares two
+    // different candidate lists.
+    const Config config = small_pour_config(50, 0.05, 0.1);
+    SimulationSettings settings = pour_settings(config, 2);
+    Simulation chosen(settings);
+    settings.skin = 0.3 * bounding_radius(particle_shape(config.particles));
+    Simulation wide(settings);
+    settings.skin = 1e-4;
+    Simulation narrow(settings);
+    chosen.insert_particles(config);
+    wide.insert_particles(config);
+    narrow.insert_particles(config);
+    for (int k = 0; k < 1500; ++k) {
+        chosen.step();
+        wide.step();
+        narrow.step();
+    }
+    ASSERT_GT(chosen.pair_contacts().size(), 0u);
+    EXPECT_LT(chosen.timings().candidate_pairs, wide.timings().candidate_pairs);
+    EXPECT_GT(chosen.timings().candidate_pairs, narrow.timings().candidate_pairs);
+    EXPECT_LT(chosen.state().skin, wide.state().skin);
+    EXPECT_GT(chosen.state().skin, narrow.state().skin);
+    const std::size_t n = chosen.size();
+    for (const Simulation* other : {&wide, &narrow}) {
+        EXPECT_EQ(std::memcmp(chosen.positions().data(), other->positions().data(), n * sizeof(Vec3)),
+                  0);
+        EXPECT_EQ(std::memcmp(chosen.angular_momenta().data(), other->angular_momenta().data(),
+                              n * sizeof(Vec3)),
+                  0);
+        EXPECT_EQ(io::packing_csv(chosen), io::packing_csv(*other));
+        EXPECT_EQ(io::contacts_csv(chosen), io::contacts_csv(*other));
+    }
+}
+
 // ---- Set-up errors -------------------------------------------------------------------------
 
 TEST(EngineSetup, TooManyParticlesForTheFillRegionIsRefusedWithNumbers) {

@@ -16,11 +16,17 @@
 namespace cylpack {
 namespace {
 
-// The fraction of the largest bounding radius used as Verlet skin when none is given: large
-// enough that a particle falling at ~6 m/s with dt ~ 1e-4 s triggers a rebuild only every few
-// steps, small enough that the extra candidate pairs (cheaply rejected by the narrow phase's
-// bounding-sphere test) stay few.
+// The Verlet skin when none is given is chosen at every rebuild of the neighbour list, as a
+// fraction of the largest bounding radius between these two: wide enough that the fastest
+// particle, at its speed then, takes skin_rebuild_steps steps to use half of it, so a pour
+// (~6 m/s, dt ~ 1e-4 s) rebuilds every few steps at the widest skin, and a formed bed, whose
+// particles barely move, keeps few candidates at the narrowest. The skin cannot change a
+// contact, only which separated pairs are candidates: a settled rod bed (L/D 5.5) has 610,000
+// candidates per 10,000 particles at 0.3 and 433,000 at 0.05, and its step takes 13 % less
+// time (bench/README.md, session 9).
 constexpr double default_skin_fraction = 0.3;
+constexpr double minimum_skin_fraction = 0.05;
+constexpr double skin_rebuild_steps = 20.0;
 
 // Standard gravity, m/s^2, for the impact-speed estimate and the settling scale.
 constexpr double standard_gravity = 9.81;
@@ -266,6 +272,29 @@ double Simulation::relative_kinetic_energy() const {
     return kinetic_energy_ / static_cast<double>(position_.size()) / scale;
 }
 
+double Simulation::next_skin() const {
+    if (settings_.skin > 0.0) return settings_.skin;
+    const std::size_t count = position_.size();
+    const auto signed_count = static_cast<std::ptrdiff_t>(count);
+    const double largest =
+        count > 0 ? *std::max_element(bounding_radius_.begin(), bounding_radius_.end()) : 0.0;
+    double fastest_squared = 0.0;  // a maximum: the same for any thread count
+#pragma omp parallel for schedule(static) num_threads(threads_) \
+    reduction(max : fastest_squared)
+    for (std::ptrdiff_t p = 0; p < signed_count; ++p)
+        fastest_squared = std::max(fastest_squared, norm_squared(velocity_[p]));
+    const double wanted =
+        2.0 * skin_rebuild_steps * std::sqrt(fastest_squared) * settings_.time_step;
+    const double skin = std::clamp(wanted, minimum_skin_fraction * largest,
+                                   default_skin_fraction * largest);
+    // The periodic grid needs each width >= 2 (2 r_max + skin); config validation only asks for
+    // two bounding diameters, so in a box that narrow the skin shrinks to fit (down to 0: a
+    // rebuild every step, still exact).
+    const Vec3 size = settings_.box.size();
+    const double room = 0.5 * std::min(size.x, size.y) - 2.0 * largest;
+    return std::min(skin, std::max(0.0, 0.999 * room));
+}
+
 void Simulation::compute_forces() {
     const std::size_t count = position_.size();
     const auto signed_count = static_cast<std::ptrdiff_t>(count);
@@ -274,19 +303,6 @@ void Simulation::compute_forces() {
     const PeriodicBox box = settings_.box;
 
     // 2. Neighbour list, rebuilt only when the skin is used up.
-    if (skin_ == 0.0) {
-        const double largest = count > 0 ? *std::max_element(bounding_radius_.begin(),
-                                                             bounding_radius_.end())
-                                         : 0.0;
-        // The periodic grid needs each width >= 2 (2 r_max + skin); config validation only asks
-        // for two bounding diameters, so in a box that narrow the default skin shrinks to fit
-        // (down to 0: a rebuild every step, still exact).
-        const Vec3 size = box.size();
-        const double room = 0.5 * std::min(size.x, size.y) - 2.0 * largest;
-        skin_ = settings_.skin > 0.0
-                    ? settings_.skin
-                    : std::min(default_skin_fraction * largest, std::max(0.0, 0.999 * room));
-    }
     using clock = std::chrono::steady_clock;
     auto mark = clock::now();
     const auto lap = [&mark](double& seconds) {
@@ -295,6 +311,7 @@ void Simulation::compute_forces() {
         mark = now;
     };
     if (grid_.needs_rebuild(position_)) {
+        skin_ = next_skin();
         const bool carry = settings_.separation_cache && grid_built_ &&
                            candidate_hint_.size() == grid_.pairs().size();
         if (carry) {

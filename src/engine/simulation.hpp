@@ -87,7 +87,7 @@ struct SimulationSettings {
     Vec3 gravity{0.0, 0.0, -9.81};       // m/s^2
     bool floor = true;                   // the plane z = 0, normal +z
     double time_step = 0.0;              // s, > 0
-    double skin = 0.0;                   // m; 0 = 0.3 x the largest bounding radius
+    double skin = 0.0;                   // m; 0 = chosen at each rebuild (simulation.cpp)
     int threads = 1;                     // 0 = all cores
     double max_time = 10.0;              // s
     std::int64_t max_steps = 0;          // 0 = unlimited
@@ -161,7 +161,7 @@ struct SimulationState {
     std::vector<ContactHistory> wall_history;
     bool forces_ready = false;
     bool grid_built = false;
-    double skin = 0.0;                     // m; 0 until the first force computation
+    double skin = 0.0;                     // m, of the last build; 0 until the first
     std::vector<Vec3> grid_positions_at_build;
     std::int64_t neighbor_rebuilds = 0;
     double kinetic_energy = 0.0;           // J
@@ -297,6 +297,7 @@ class Simulation {
 
   private:
     void update_kinetic_energy();
+    double next_skin() const;  // the skin for a rebuild of the neighbour list
     void check_safety() const;
     bool settled_now();
     bool settling_held() const;
