@@ -352,8 +352,9 @@ void Simulation::compute_forces() {
     // result, only skip the search), in blocks of candidates taken dynamically by the threads.
     // Each block writes its touching pairs, in candidate order, packed at the front of its own
     // stretch of touching_: the merge below then reads them sequentially instead of picking ~1
-    // in 16 out of a per-candidate array (a rod bed has ~60 candidates per particle), which was
-    // a cache miss per contact.
+    // in 10 out of a per-candidate array (a rod bed has 40-60 candidates per particle), which
+    // was a cache miss per contact.
+
     // Each particle's unit axis once, as collide() would compute it for every pair it is in.
     unit_axis_.resize(count);
 #pragma omp parallel for schedule(static) num_threads(threads_)
