@@ -26,4 +26,5 @@ file(GLOB CYLPACK_TOOL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools
 foreach(test_script ${CYLPACK_TOOL_TESTS})
   get_filename_component(test_name ${test_script} NAME_WE)
   add_test(NAME tools.${test_name} COMMAND ${Python3_EXECUTABLE} ${test_script})
+  set_tests_properties(tools.${test_name} PROPERTIES ENVIRONMENT "CYLPACK_BINARY=$<TARGET_FILE:cylpack>")
 endforeach()

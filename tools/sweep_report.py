@@ -4,12 +4,13 @@ index.html: python3 tools/sweep_report.py SWEEP_DIR [--out SWEEP_DIR/report].
 
 Reads SWEEP_DIR/sweep.json (cases), sweep.csv (per-L/D mean/std/n of every scalar) and the curve
 CSVs of each case directory (rdf.csv, rdf_local.csv, theta_z_hist.csv, stack_sizes.csv,
-force_pdf_log.csv, packing.csv, contacts.csv). Published comparison data come from data/ (never
+force_pdf_log.csv, packing.csv, contacts.csv, or their .gz copies). Published comparison data come from data/ (never
 mixed into our points; each carries its source in the legend). Needs python3-matplotlib.
 """
 
 import argparse
 import csv
+import gzip
 import html
 import json
 import math
@@ -34,6 +35,11 @@ SCENARIOS = ["face-face", "face-band", "face-edge", "band-band", "band-edge", "e
 
 
 def read_csv(path):
+    """Rows of a CSV file; where it is missing, of its gzip copy (path + ".gz", the form that
+    tools/sweep_archive.py keeps packing.csv and contacts.csv in)."""
+    if not os.path.exists(path) and os.path.exists(path + ".gz"):
+        with gzip.open(path + ".gz", "rt", newline="") as f:
+            return list(csv.DictReader(f))
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
 
