@@ -32,6 +32,11 @@ target_include_directories(cylpack_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cylpack_core PUBLIC OpenMP::OpenMP_CXX CLI11::CLI11 nlohmann_json::nlohmann_json
                                           PkgConfig::TOMLPP PRIVATE cylpack_warnings)
 target_compile_definitions(cylpack_core PUBLIC CYLPACK_VERSION="${PROJECT_VERSION}")
+# sqrt without the errno check: every std::sqrt becomes one sqrtsd instead of sqrtsd, a compare
+# and a branch to the libm call that would set errno for a negative argument. The results are the
+# same bits (sqrt is correctly rounded either way; nothing reads errno); 6 % fewer instructions per
+# step of a settled bed (bench/README.md, "Session 10"). No other floating-point licence is taken.
+target_compile_options(cylpack_core PUBLIC -fno-math-errno)
 # `cylpack report` and `cylpack sweep` run the Python scripts in tools/; the source tree is the
 # last place they look for them.
 target_compile_definitions(cylpack_core PRIVATE CYLPACK_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")

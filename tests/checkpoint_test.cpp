@@ -268,7 +268,8 @@ class PourResume : public ::testing::Test {
 std::filesystem::path* PourResume::straight_ = nullptr;
 std::filesystem::path* PourResume::interrupted_ = nullptr;
 
-// Runs in order of definition: the refusals leave the interrupted directory as it was.
+// Every test leaves the interrupted directory as it was (the refusals touch nothing, the resumes
+// work on copies), so they pass in any order and in one process.
 TEST_F(PourResume, PhysicsKeyCannotBeSetOnResume) {
     const std::string log = interrupted_->string() + ".physics";
     EXPECT_EQ(pour("--resume " + interrupted_->string() + " --set material.sliding_friction=0.5",
@@ -309,22 +310,27 @@ TEST_F(PourResume, CorruptCheckpointIsRefusedNamingTheFile) {
 }
 
 TEST_F(PourResume, ResumedPourWritesTheSamePackingAsTheUninterruptedOne) {
-    const std::string log = interrupted_->string() + ".resume";
-    ASSERT_EQ(pour("--resume " + interrupted_->string() + " --set run.max_steps=2400", log), 0)
+    // A copy, so that the interrupted directory stays at step 1400 for the tests after this one
+    // when the whole suite runs in one process (ctest runs each test in a process of its own).
+    const auto copy = fresh_directory("resumed");
+    std::filesystem::copy(*interrupted_, copy, std::filesystem::copy_options::recursive);
+    const std::string log = copy.string() + ".resume";
+    ASSERT_EQ(pour("--resume " + copy.string() + " --set run.max_steps=2400", log), 0)
         << read_file(log);
     EXPECT_NE(read_file(log).find("resumed from"), std::string::npos) << read_file(log);
     const std::string packing = read_file(*straight_ / "packing.csv");
     ASSERT_FALSE(packing.empty());
-    EXPECT_EQ(packing, read_file(*interrupted_ / "packing.csv"));
+    EXPECT_EQ(packing, read_file(copy / "packing.csv"));
     const std::string contacts = read_file(*straight_ / "contacts.csv");
     EXPECT_GT(std::count(contacts.begin(), contacts.end(), '\n'), 1);  // contacts were carried
-    EXPECT_EQ(contacts, read_file(*interrupted_ / "contacts.csv"));
+    EXPECT_EQ(contacts, read_file(copy / "contacts.csv"));
     // The final checkpoints hold the same state; only output.directory differs in their config.
     const io::Checkpoint a = io::read_checkpoint(*straight_ / "checkpoint.bin");
-    const io::Checkpoint b = io::read_checkpoint(*interrupted_ / "checkpoint.bin");
+    const io::Checkpoint b = io::read_checkpoint(copy / "checkpoint.bin");
     EXPECT_EQ(io::serialize_checkpoint({"", 0.0, a.state}),
               io::serialize_checkpoint({"", 0.0, b.state}));
     EXPECT_EQ(a.state.step_count, 2400);
+    std::filesystem::remove_all(copy);
 }
 
 // The summary of a resumed run counts the wall time of every session (carried in the
@@ -336,8 +342,7 @@ TEST_F(PourResume, ResumedSummaryCountsEverySessionsWallTime) {
     const nlohmann::json straight = summary_of(*straight_);
     EXPECT_EQ(straight["resumed_at_step"], 0);
     EXPECT_EQ(straight["wall_time"], straight["session_wall_time"]);
-    // A copy: ctest runs each test of the suite in a process of its own, so this one resumes
-    // for itself.
+    // A copy, like the test above: the interrupted directory stays at step 1400.
     const auto copy = fresh_directory("wall_time");
     std::filesystem::copy(*interrupted_, copy, std::filesystem::copy_options::recursive);
     const std::string log = copy.string() + ".resume";
