@@ -27,7 +27,17 @@ target_compile_options(cylpack_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 # physics lives in headers (src/geometry, src/contact, src/model) and needs no listing.
 file(GLOB_RECURSE CYLPACK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM CYLPACK_SOURCES ${PROJECT_SOURCE_DIR}/src/cli/main.cpp)
-add_library(cylpack_core STATIC ${CYLPACK_SOURCES})
+# The source revision, regenerated at every build (rewritten only when it changes): summary.json
+# and `cylpack --version` say which commit made a run.
+find_package(Git QUIET)
+set(CYLPACK_REVISION_FILE ${PROJECT_BINARY_DIR}/generated/source_revision.cpp)
+add_custom_target(cylpack_source_revision
+  COMMAND ${CMAKE_COMMAND} -DGIT=${GIT_EXECUTABLE} -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DOUT=${CYLPACK_REVISION_FILE} -P ${PROJECT_SOURCE_DIR}/cmake/source_revision.cmake
+  BYPRODUCTS ${CYLPACK_REVISION_FILE}
+  COMMENT "source revision")
+add_library(cylpack_core STATIC ${CYLPACK_SOURCES} ${CYLPACK_REVISION_FILE})
+add_dependencies(cylpack_core cylpack_source_revision)
 target_include_directories(cylpack_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cylpack_core PUBLIC OpenMP::OpenMP_CXX CLI11::CLI11 nlohmann_json::nlohmann_json
                                           PkgConfig::TOMLPP PRIVATE cylpack_warnings)

@@ -57,7 +57,19 @@ TEST(PourCommand, TinyRunWritesTheRunDirectory) {
     EXPECT_NE(summary["settle_criterion"].get<std::string>().find("averaged over the last"),
               std::string::npos);
     EXPECT_TRUE(std::filesystem::exists(directory / "checkpoint.bin"));  // written at the end
+    // Provenance: the version and the source revision of the binary, as --version states them.
+    EXPECT_EQ(summary["cylpack_version"], CYLPACK_VERSION);
+    const std::string revision = summary["source_revision"].get<std::string>();
+    EXPECT_FALSE(revision.empty());
+    const auto version_log = directory.string() + ".version";
+    ASSERT_EQ(WEXITSTATUS(std::system((std::string(CYLPACK_BINARY) + " --version > " +
+                                       version_log + " 2>&1")
+                                          .c_str())),
+              0);
+    EXPECT_EQ(first_line(read_file(version_log)),
+              "cylpack " CYLPACK_VERSION ", source revision " + revision);
     const std::string run_log = read_file(directory / "log.txt");
+    EXPECT_NE(run_log.find("source revision " + revision), std::string::npos) << run_log;
     EXPECT_NE(run_log.find("time step: automatic"), std::string::npos) << run_log;
     EXPECT_NE(run_log.find("restitution"), std::string::npos);
     EXPECT_TRUE(std::filesystem::exists(directory / "particles.pvd"));

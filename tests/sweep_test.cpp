@@ -321,7 +321,8 @@ void write_fake_case(const fs::path& d, double density, double cn, double stacks
                    std::to_string(stacks) + "}]}");
     write_text(d / "summary.json",
                "{\"settle_reason\": \"" + reason +
-                   "\", \"steps\": 100, \"wall_time\": " + std::to_string(wall) + "}");
+                   "\", \"steps\": 100, \"wall_time\": " + std::to_string(wall) +
+                   ", \"source_revision\": \"abc123" + reason.substr(0, 1) + "\"}");
 }
 
 double field(const cylpack::io::CsvTable& table, std::size_t row, const std::string& column) {
@@ -365,6 +366,9 @@ TEST(SweepAggregate, MeanAndSpreadPerAspectRatio) {
     EXPECT_EQ(per_case.rows[0].fields[0], "ar0.5");
     EXPECT_EQ(per_case.rows[1].fields[0], "ar0.5_r1");
     EXPECT_EQ(per_case.rows[1].fields[3], "99");
+    EXPECT_EQ(per_case.header.fields[5], "source_revision");
+    EXPECT_EQ(per_case.rows[1].fields[5], "abc123t");  // the summary's, per case ("time limit")
+    EXPECT_EQ(per_case.rows[2].fields[5], "abc123s");
     EXPECT_EQ(per_case.rows[2].fields[0], "ar2.0");
 }
 

@@ -1,12 +1,16 @@
 // Entry point of the cylpack command: parses the command line and runs one subcommand.
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 #include "cli/commands.hpp"
+#include "io/source_revision.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"cylpack " CYLPACK_VERSION
                  ": discrete element simulation of flat-ended cylindrical particles"};
-    app.set_version_flag("--version", CYLPACK_VERSION);
+    app.set_version_flag("--version", std::string("cylpack " CYLPACK_VERSION ", source revision ") +
+                                          cylpack::source_revision());
     app.require_subcommand(1);
     int exit_code = 0;
     cylpack::cli::add_contact_command(app, exit_code);

@@ -18,6 +18,7 @@
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
 #include "io/run_output.hpp"
+#include "io/source_revision.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace cylpack::cli {
@@ -240,6 +241,7 @@ int run_pour(const PourOptions& options) {
                         shape.radius, shape.length, config.box.width_x, config.box.width_y,
                         config.box.height, static_cast<long long>(config.run.seed),
                         directory.string().c_str()));
+        log.line(format("cylpack %s, source revision %s", CYLPACK_VERSION, source_revision()));
 
         io::RunDescription description;
         description.restitution = restitution_coefficient(config.material.normal_damping);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "io/source_revision.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace cylpack::io {
@@ -181,6 +182,10 @@ std::string summary_json(const RunSummary& summary, const RunDescription& d,
     const double computations = static_cast<double>(std::max<std::int64_t>(1, t.force_computations));
     j["mean_candidate_pairs"] = static_cast<double>(t.candidate_pairs) / computations;
     j["mean_cached_separations"] = static_cast<double>(t.cached_separations) / computations;
+    // Provenance: the binary that wrote this summary (a resumed run's earlier sessions are in
+    // log.txt, which every session starts with its own revision).
+    j["cylpack_version"] = CYLPACK_VERSION;
+    j["source_revision"] = source_revision();
     return j.dump(2) + "\n";
 }
 

@@ -160,6 +160,7 @@ CaseScalars read_case_scalars(const std::filesystem::path& directory, double asp
         c.values = flatten_scalars(*analysis);
     if (const auto summary = read_json(directory / "summary.json")) {
         c.settle_reason = summary->value("settle_reason", std::string());
+        c.source_revision = summary->value("source_revision", std::string());
         Json numbers = Json::object();
         for (auto it = summary->begin(); it != summary->end(); ++it)
             if (it.value().is_number()) numbers[it.key()] = it.value();
@@ -230,7 +231,8 @@ std::string sweep_csv(const std::vector<CaseScalars>& cases) {
 
 std::string sweep_cases_csv(const std::vector<CaseScalars>& cases) {
     const std::vector<std::string> keys = quantity_order(cases);
-    std::vector<std::string> header{"name", "aspect_ratio", "replica", "seed", "settle_reason"};
+    std::vector<std::string> header{"name",          "aspect_ratio",   "replica", "seed",
+                                    "settle_reason", "source_revision"};
     header.insert(header.end(), keys.begin(), keys.end());
     std::string text = record(header);
     std::vector<const CaseScalars*> sorted;
@@ -242,7 +244,7 @@ std::string sweep_cases_csv(const std::vector<CaseScalars>& cases) {
     for (const CaseScalars* c : sorted) {
         std::vector<std::string> row{c->name, io::format_number(c->aspect_ratio),
                                      std::to_string(c->replica), std::to_string(c->seed),
-                                     c->settle_reason};
+                                     c->settle_reason, c->source_revision};
         for (const auto& key : keys) {
             const auto v = value_of(*c, key);
             row.push_back(v ? number_or_empty(*v) : "");

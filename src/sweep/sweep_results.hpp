@@ -49,6 +49,7 @@ struct CaseScalars {
     int replica = 0;
     std::int64_t seed = 0;
     std::string settle_reason;
+    std::string source_revision;  // of the binary that wrote summary.json; empty before session 10
     std::vector<std::pair<std::string, double>> values;  // analysis.json, then "pour.*" (summary)
 };
 
