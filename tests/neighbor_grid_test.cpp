@@ -436,6 +436,12 @@ TEST(NeighborGrid, SamePairsForOneAndTwoThreads) {
     omp_set_num_threads(threads_before);
     EXPECT_GT(one.size(), 1000u);
     EXPECT_EQ(one, two);
+    // The team given to build() (the engine passes its own thread count) likewise.
+    for (int threads : {1, 2, 3}) {
+        NeighborGrid grid;
+        grid.build(config.box, config.positions, config.radii, config.skin, threads);
+        EXPECT_EQ(grid.pairs(), one) << threads << " threads";
+    }
     // A grid reused across builds (buffers kept) gives the same list as a fresh one.
     NeighborGrid reused;
     const Configuration other =

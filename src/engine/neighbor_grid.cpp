@@ -1,6 +1,8 @@
 // Cell-grid broad phase: counting sort into cells, 27-cell stencil, Verlet-skin rebuild test.
 #include "engine/neighbor_grid.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <limits>
@@ -193,8 +195,9 @@ bool NeighborGrid::needs_rebuild(std::span<const Vec3> positions_now) const {
 }
 
 void NeighborGrid::build(const PeriodicBox& box, std::span<const Vec3> positions,
-                         std::span<const double> interaction_radii, double skin) {
+                         std::span<const double> interaction_radii, double skin, int threads) {
     const std::size_t count = positions.size();
+    const int team = threads > 0 ? threads : omp_get_max_threads();
     if (interaction_radii.size() != count) {
         refuse(std::to_string(count) + " positions but " +
                std::to_string(interaction_radii.size()) + " interaction radii");
@@ -262,7 +265,8 @@ void NeighborGrid::build(const PeriodicBox& box, std::span<const Vec3> positions
     periods_y_.resize(count);
     const auto signed_count = static_cast<std::ptrdiff_t>(count);
     bool far_out = false;
-#pragma omp parallel for schedule(static) reduction(|| : far_out) if (count > serial_below)
+#pragma omp parallel for schedule(static) num_threads(team) reduction(|| : far_out) \
+    if (count > serial_below)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
         Vec3 x = positions[p];
         double periods_x = 0.0, periods_y = 0.0;
@@ -328,7 +332,7 @@ void NeighborGrid::build(const PeriodicBox& box, std::span<const Vec3> positions
 
     // Counting sort, stable in the particle index so that each cell lists particles in order.
     cell_of_.resize(count);
-#pragma omp parallel for schedule(static) if (count > serial_below)
+#pragma omp parallel for schedule(static) num_threads(team) if (count > serial_below)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
         const Vec3 x = wrapped_[p];
         const int cx = cell_index(x.x, origin[0], inverse_edge[0], nx);
@@ -374,7 +378,7 @@ void NeighborGrid::build(const PeriodicBox& box, std::span<const Vec3> positions
     const std::size_t chunk_count = (count + chunk_size - 1) / chunk_size;
     if (chunk_pairs_.size() < chunk_count) chunk_pairs_.resize(chunk_count);
     const auto signed_chunks = static_cast<std::ptrdiff_t>(chunk_count);
-#pragma omp parallel for schedule(dynamic, 1) if (chunk_count > 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team) if (chunk_count > 1)
     for (std::ptrdiff_t chunk = 0; chunk < signed_chunks; ++chunk) {
         std::vector<CandidatePair>& out = chunk_pairs_[chunk].pairs;
         out.clear();
@@ -390,7 +394,7 @@ void NeighborGrid::build(const PeriodicBox& box, std::span<const Vec3> positions
         pair_offset_[i + 1] = pair_offset_[i] + pair_count_[slot_of_[i]];
     }
     pairs_.resize(pair_offset_[count]);
-#pragma omp parallel for schedule(static) if (count > serial_below)
+#pragma omp parallel for schedule(static) num_threads(team) if (count > serial_below)
     for (std::ptrdiff_t i = 0; i < signed_count; ++i) {
         const std::uint32_t slot = slot_of_[i];
         const CandidatePair* run = chunk_pairs_[slot / chunk_size].pairs.data() + pair_begin_[slot];

@@ -161,9 +161,10 @@ class NeighborGrid {
     // Lists all pairs closer than r_i + r_j + skin. positions and interaction_radii have one
     // entry per particle; skin >= 0 (m). Throws std::invalid_argument for mismatched sizes,
     // non-finite or negative values, an empty periodic width, or a periodic width below twice
-    // the largest cut-off.
+    // the largest cut-off. threads: the OpenMP team for the parallel parts (0: OpenMP's
+    // default, all cores); the list is the same for any count.
     void build(const PeriodicBox& box, std::span<const Vec3> positions,
-               std::span<const double> interaction_radii, double skin);
+               std::span<const double> interaction_radii, double skin, int threads = 0);
 
     // Sorted by (i, j); see the contract at the top of this file.
     const std::vector<CandidatePair>& pairs() const { return pairs_; }

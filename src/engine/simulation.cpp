@@ -319,7 +319,7 @@ void Simulation::compute_forces() {
             std::swap(previous_hint_, candidate_hint_);
         }
         try {
-            grid_.build(box, position_, bounding_radius_, skin_);
+            grid_.build(box, position_, bounding_radius_, skin_, threads_);
         } catch (const std::invalid_argument& error) {
             throw SetupError(error.what());
         }
@@ -767,7 +767,7 @@ void Simulation::restore(const SimulationState& s) {
     if (grid_built_) {
         // The pair list is a pure function of the positions at the build, so this gives the
         // list the interrupted run held; needs_rebuild then compares against the same positions.
-        grid_.build(settings_.box, s.grid_positions_at_build, bounding_radius_, skin_);
+        grid_.build(settings_.box, s.grid_positions_at_build, bounding_radius_, skin_, threads_);
     }
     rebuilds_ = s.neighbor_rebuilds;
     forces_ready_ = s.forces_ready;
