@@ -395,6 +395,16 @@ TEST(SweepCommand, TinySweepRunsResumesAndReports) {
     for (const char* name : {"ar0.5", "ar1.0"}) {
         for (const char* file : {"summary.json", "analysis.json", "rdf.csv", "sweep_child.log"})
             EXPECT_TRUE(fs::exists(out / name / file)) << name << "/" << file;
+        // The analysis child keeps to the case's threads (OMP_NUM_THREADS), as its pour does
+        // (--threads, which the pour's log states).
+        const std::string log = read_text(out / name / "sweep_child.log");
+        const std::size_t inserted = log.find("inserted ");
+        ASSERT_NE(inserted, std::string::npos) << log;
+        const std::size_t threads_at = log.find(" threads;", inserted);
+        ASSERT_NE(threads_at, std::string::npos) << log;
+        const std::size_t number_at = log.rfind(' ', threads_at - 1) + 1;
+        const std::string threads = log.substr(number_at, threads_at - number_at);
+        EXPECT_NE(log.find(" s, " + threads + " threads\n"), std::string::npos) << threads << "\n" << log;
     }
     const auto table = cylpack::io::parse_csv(read_text(out / "sweep.csv"));
     ASSERT_EQ(table.rows.size(), 2u);

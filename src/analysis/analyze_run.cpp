@@ -1,6 +1,8 @@
 // `cylpack analyze` minus the command line: wires the section-4 measures to one run directory.
 #include "analysis/analyze_run.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -510,7 +512,7 @@ std::string analysis_summary(const RunAnalysis& a) {
     add("<f>, >2<f>, <0.2<f> (slab)",
         f("%.4g N, %.3f, %.3f", a.forces_slab.mean_force, a.forces_slab.fraction_above_two_mean,
           a.forces_slab.fraction_below_fifth_mean));
-    add("analysis time", f("%.3f s", a.analysis_seconds));
+    add("analysis time", f("%.3f s, %d threads", a.analysis_seconds, omp_get_max_threads()));
     return out;
 }
 

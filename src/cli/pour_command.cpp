@@ -1,4 +1,6 @@
 // `cylpack pour`: pours N cylinders into the periodic box until they settle; writes a run dir.
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -267,6 +269,8 @@ int run_pour(const PourOptions& options) {
 
         Simulation simulation(simulation_settings(config, description.time_step));
         description.threads = simulation.thread_count();
+        // The analysis and report at the end keep to the same threads (OpenMP's default team).
+        omp_set_num_threads(simulation.thread_count());
         if (resumed) {
             try {
                 simulation.restore(resumed->checkpoint.state);

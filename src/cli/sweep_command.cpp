@@ -25,6 +25,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -143,8 +144,11 @@ std::string python_interpreter() {
 }
 
 // Starts `arguments` with stdout and stderr appended to log_path, in a process group of its own
-// (so that an interrupt reaches it through this process, which stops it cleanly).
-pid_t spawn(const std::vector<std::string>& arguments, const fs::path& log_path) {
+// (so that an interrupt reaches it through this process, which stops it cleanly), and with
+// OMP_NUM_THREADS = threads in its environment: a case's pour takes --threads itself, but its
+// analysis (`cylpack analyze`, parallel in places) would otherwise take every core beside the
+// other jobs.
+pid_t spawn(const std::vector<std::string>& arguments, const fs::path& log_path, int threads) {
     {
         std::ofstream log(log_path, std::ios::app);
         log << "$";
@@ -164,8 +168,14 @@ pid_t spawn(const std::vector<std::string>& arguments, const fs::path& log_path)
     std::vector<char*> argv;
     for (const auto& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    std::vector<std::string> environment{"OMP_NUM_THREADS=" + std::to_string(threads)};
+    for (char** e = environ; *e != nullptr; ++e)
+        if (std::string_view(*e).substr(0, 16) != "OMP_NUM_THREADS=") environment.emplace_back(*e);
+    std::vector<char*> envp;
+    for (auto& e : environment) envp.push_back(e.data());
+    envp.push_back(nullptr);
     pid_t pid = -1;
-    const int error = posix_spawn(&pid, argv[0], &actions, &attributes, argv.data(), environ);
+    const int error = posix_spawn(&pid, argv[0], &actions, &attributes, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&actions);
     posix_spawnattr_destroy(&attributes);
     return error == 0 ? pid : -1;
@@ -299,7 +309,7 @@ class Sweep {
                 args.insert(args.end(), {"--threads", std::to_string(split_.threads), "--out",
                                          r.directory.string()});
             }
-            const pid_t pid = spawn(args, r.directory / "sweep_child.log");
+            const pid_t pid = spawn(args, r.directory / "sweep_child.log", split_.threads);
             if (pid < 0) {
                 finish_failed(r, "cannot start " + executable_.string());
                 return false;
