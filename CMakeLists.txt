@@ -55,7 +55,9 @@ add_executable(cylpack ${PROJECT_SOURCE_DIR}/src/cli/main.cpp)
 target_link_libraries(cylpack PRIVATE cylpack_core cylpack_warnings)
 install(TARGETS cylpack RUNTIME DESTINATION bin)
 install(FILES ${PROJECT_SOURCE_DIR}/tools/report.py ${PROJECT_SOURCE_DIR}/tools/render_bed.py
-              ${PROJECT_SOURCE_DIR}/tools/sweep_report.py DESTINATION share/cylpack/tools)
+              ${PROJECT_SOURCE_DIR}/tools/sweep_report.py ${PROJECT_SOURCE_DIR}/tools/sweep_cases.py
+              DESTINATION share/cylpack/tools)
+install(FILES ${PROJECT_SOURCE_DIR}/data/zou_yu_1996.py DESTINATION share/cylpack/data)
 
 if(CYLPACK_BUILD_TESTS)
   enable_testing()

@@ -9,10 +9,12 @@ DEST/<case>/ with what the sweep's tables and report need and nothing large:
   config.toml, summary.json, analysis.json, log.txt   (the sweep keeps such a case as done)
   every curve CSV of `cylpack analyze` (rdf.csv, theta_z_hist.csv, stack_sizes.csv, ...)
 
-and leaves out packing.csv, contacts.csv and particle_measures.csv (megabytes at N = 10,000),
-checkpoints, VTK files and the per-case report. For the L/D given with --with-packing (the force
-networks of Fig. 13 need the positions and the forces), packing.csv and contacts.csv are kept
-gzip-compressed (packing.csv.gz, contacts.csv.gz; tools/sweep_report.py reads them).
+and leaves out packing.csv, contacts.csv and particle_measures.csv (3, 8 and 2 MB at N = 10,000),
+checkpoints, VTK files and the per-case report. For the L/D of --force-network (default the five
+of the paper's Fig. 13) it adds force_network.csv.gz, the segments that Fig. 13 draws (centres of
+each touching pair in the x-z plane, in d_p, and |f| in m g, 6 digits; ~0.7 MB), which
+tools/sweep_report.py reads where the packing is absent. For the L/D of --with-packing it keeps
+packing.csv and contacts.csv themselves, gzip-compressed (~5 MB a case), for analyses to come.
 
 To go on from an archive: copy it into a sweep directory and run the sweep there; the archived
 cases are kept as done (their config.toml must still match the sweep's cases, which the sweep
@@ -25,7 +27,8 @@ checks), the others run:
 A case already in DEST is replaced only where its summary.json differs (a finished case does not
 change, so a second archive of the same sweep rewrites nothing).
 
-    python3 tools/sweep_archive.py SWEEP_DIR DEST [--with-packing 0.15,0.5,1.0,2.5,5.5]
+    python3 tools/sweep_archive.py SWEEP_DIR DEST [--force-network 0.15,0.5,1.0,2.5,5.5]
+                                   [--with-packing L/D,...]
 """
 import argparse
 import gzip
@@ -34,11 +37,13 @@ import pathlib
 import shutil
 import sys
 
-from sweep_cases import CASE_NAME
+from sweep_cases import (CASE_NAME, FORCE_NETWORK, FORCE_NETWORK_HEADER,
+                         force_network_segments)
 
 KEPT = ("config.toml", "summary.json", "analysis.json", "log.txt")
 LEFT_OUT_CSV = ("packing.csv", "contacts.csv", "particle_measures.csv")
 COMPRESSED = ("packing.csv", "contacts.csv")
+FIG13 = "0.15,0.5,1.0,2.5,5.5"  # the paper's Fig. 13 (tools/sweep_report.py FORCE_SET)
 
 
 def read_json(path):
@@ -72,7 +77,21 @@ def gzip_copy(source, target):
             shutil.copyfileobj(raw, packed)
 
 
-def archive_case(case, target, with_packing):
+def write_force_network(case, target):
+    """The force network of the case, gzip-compressed deterministically; False where the case
+    has no packing to draw it from."""
+    segments = force_network_segments(case)
+    if segments is None:
+        return False
+    lines = [",".join(FORCE_NETWORK_HEADER)]
+    lines += [",".join(f"{v:.6g}" for v in segment) for segment in segments]
+    with open(target, "wb") as out:
+        with gzip.GzipFile(filename="", mode="wb", fileobj=out, mtime=0) as packed:
+            packed.write(("\n".join(lines) + "\n").encode())
+    return True
+
+
+def archive_case(case, target, with_packing, with_network):
     if target.exists():
         if (target / "summary.json").read_bytes() == (case / "summary.json").read_bytes():
             return "unchanged"
@@ -87,29 +106,39 @@ def archive_case(case, target, with_packing):
         for name in COMPRESSED:
             if (case / name).is_file():
                 gzip_copy(case / name, staging / (name + ".gz"))
+    if with_network:
+        write_force_network(case, staging / FORCE_NETWORK)
     staging.rename(target)
     return "archived"
 
 
-def parse_ratios(text):
+def parse_ratios(text, option):
     if not text:
         return []
     try:
         return [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
-        raise SystemExit(f"sweep_archive: --with-packing: not a list of numbers: {text!r}")
+        raise SystemExit(f"sweep_archive: {option}: not a list of numbers: {text!r}")
+
+
+def listed(aspect_ratio, ratios):
+    return any(abs(aspect_ratio - r) <= 1e-9 * max(1.0, r) for r in ratios)
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("sweep_dir", type=pathlib.Path)
     parser.add_argument("dest", type=pathlib.Path)
+    parser.add_argument("--force-network", default=FIG13,
+                        help="comma-separated L/D given force_network.csv.gz (Fig. 13); "
+                        f"default {FIG13}")
     parser.add_argument("--with-packing", default="",
                         help="comma-separated L/D whose packing.csv and contacts.csv are kept (gzip)")
     args = parser.parse_args(argv)
     if not args.sweep_dir.is_dir():
         raise SystemExit(f"sweep_archive: {args.sweep_dir}: not a directory")
-    full = parse_ratios(args.with_packing)
+    full = parse_ratios(args.with_packing, "--with-packing")
+    network = parse_ratios(args.force_network, "--force-network")
     counts = {"archived": 0, "unchanged": 0, "unfinished": 0}
     for case in sorted(args.sweep_dir.glob("ar*")):
         match = CASE_NAME.fullmatch(case.name)
@@ -120,8 +149,8 @@ def main(argv=None):
             print(f"sweep_archive: {case.name}: not finished, left out")
             continue
         aspect_ratio = float(match.group(1))
-        with_packing = any(abs(aspect_ratio - r) <= 1e-9 * max(1.0, r) for r in full)
-        state = archive_case(case, args.dest / case.name, with_packing)
+        state = archive_case(case, args.dest / case.name, listed(aspect_ratio, full),
+                             listed(aspect_ratio, network))
         counts[state] += 1
         print(f"sweep_archive: {case.name}: {state}")
     print(f"sweep_archive: {counts['archived']} archived, {counts['unchanged']} unchanged, "

@@ -4,6 +4,9 @@ A case directory is ar<L/D> or ar<L/D>_r<k> (`cylpack sweep`'s names, docs/sweep
 name found in more than one sweep directory is taken once, from the first, so that a directory
 holding copies of another's cases can be read beside it.
 """
+import csv
+import gzip
+import json
 import math
 import pathlib
 import re
@@ -47,3 +50,59 @@ def mean_std_se(values):
         return mean, float("nan"), float("nan")
     std = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
     return mean, std, std / math.sqrt(n)
+
+
+FORCE_NETWORK = "force_network.csv.gz"
+FORCE_NETWORK_HEADER = ["xi_over_dp", "zi_over_dp", "xj_over_dp", "zj_over_dp", "f_over_mg"]
+
+
+def _rows(path):
+    path = pathlib.Path(path)
+    if not path.exists() and path.with_name(path.name + ".gz").exists():
+        with gzip.open(path.with_name(path.name + ".gz"), "rt", newline="") as f:
+            return list(csv.DictReader(f))
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def force_network_segments(case):
+    """The force network of a case (Fig. 13): every particle-particle contact as
+    (x_i, z_i, x_j, z_j, |f|) with positions in d_p and the force in particle weights m g, j at
+    its minimum image in x relative to i. From the case's packing.csv and contacts.csv (or their
+    .gz copies), else from its force_network.csv.gz (what tools/sweep_archive.py keeps); None
+    where neither is there."""
+    case = pathlib.Path(case)
+    try:
+        analysis = json.loads((case / "analysis.json").read_text())
+        width_x = analysis["run"]["box_width_x_m"]
+        dp = analysis["run"]["equivalent_diameter_m"]
+    except (OSError, KeyError, ValueError):
+        return None
+    try:
+        packing = {int(r["id"]): r for r in _rows(case / "packing.csv")}
+        contacts = _rows(case / "contacts.csv")
+    except (OSError, KeyError, ValueError):
+        try:
+            return [tuple(float(r[k]) for k in FORCE_NETWORK_HEADER)
+                    for r in _rows(case / FORCE_NETWORK[:-3])]
+        except (OSError, KeyError, ValueError):
+            return None
+    density = 2500.0
+    try:
+        import tomllib
+        with open(case / "config.toml", "rb") as f:
+            density = float(tomllib.load(f)["particles"]["density"])
+    except (ImportError, OSError, ValueError, KeyError):
+        pass
+    weight = density * math.pi * dp ** 3 / 4.0 * 9.81
+    segments = []
+    for c in contacts:
+        if c["j"] == "wall":
+            continue
+        pi, pj = packing[int(c["i"])], packing[int(c["j"])]
+        xi, zi, xj, zj = float(pi["x"]), float(pi["z"]), float(pj["x"]), float(pj["z"])
+        xj -= width_x * round((xj - xi) / width_x)
+        f = math.sqrt(float(c["fn"]) ** 2 + float(c["ftx"]) ** 2 + float(c["fty"]) ** 2 +
+                      float(c["ftz"]) ** 2)
+        segments.append((xi / dp, zi / dp, xj / dp, zj / dp, f / weight))
+    return segments

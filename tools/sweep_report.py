@@ -4,13 +4,12 @@ index.html: python3 tools/sweep_report.py SWEEP_DIR [--out SWEEP_DIR/report].
 
 Reads SWEEP_DIR/sweep.json (cases), sweep.csv (per-L/D mean/std/n of every scalar) and the curve
 CSVs of each case directory (rdf.csv, rdf_local.csv, theta_z_hist.csv, stack_sizes.csv,
-force_pdf_log.csv, packing.csv, contacts.csv, or their .gz copies). Published comparison data come from data/ (never
+force_pdf_log.csv; packing.csv and contacts.csv, or force_network.csv.gz, for Fig. 13). Published comparison data come from data/ (never
 mixed into our points; each carries its source in the legend). Needs python3-matplotlib.
 """
 
 import argparse
 import csv
-import gzip
 import html
 import json
 import math
@@ -25,6 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, os.pardir, "data"))
 import zou_yu_1996  # noqa: E402
+from sweep_cases import force_network_segments  # noqa: E402
 
 # The L/D sets of the paper's curve figures (Figs. 8, 9, 13, 14); the nearest available are used.
 LOW_SET = [0.15, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0]
@@ -35,11 +35,6 @@ SCENARIOS = ["face-face", "face-band", "face-edge", "band-band", "band-edge", "e
 
 
 def read_csv(path):
-    """Rows of a CSV file; where it is missing, of its gzip copy (path + ".gz", the form that
-    tools/sweep_archive.py keeps packing.csv and contacts.csv in)."""
-    if not os.path.exists(path) and os.path.exists(path + ".gz"):
-        with gzip.open(path + ".gz", "rt", newline="") as f:
-            return list(csv.DictReader(f))
     with open(path, newline="") as f:
         return list(csv.DictReader(f))
 
@@ -300,38 +295,15 @@ def fig12(sweep, out):
 
 def force_network(sweep, out, ratio):
     """Fig. 13 analogue: every inter-particle contact as a line between the centres in the x-z
-    plane, width proportional to |f|, colour |f| / (m g)."""
+    plane, width proportional to |f|, colour |f| / (m g) (sweep_cases.force_network_segments:
+    from the case's packing and contacts, or the force_network.csv.gz of an archived case)."""
     cases = sweep.cases_at(ratio)
     if not cases:
         return None
-    d = sweep.case_dir(cases[0])
-    try:
-        packing = {int(r["id"]): r for r in read_csv(os.path.join(d, "packing.csv"))}
-        contacts = read_csv(os.path.join(d, "contacts.csv"))
-        with open(os.path.join(d, "analysis.json")) as f:
-            analysis = json.load(f)
-    except (OSError, KeyError, ValueError):
+    network = force_network_segments(sweep.case_dir(cases[0]))
+    if not network:
         return None
-    width_x = analysis["run"]["box_width_x_m"]
-    dp = analysis["run"]["equivalent_diameter_m"]
-    mass = 2500.0 * math.pi * dp ** 3 / 4.0
-    try:
-        import tomllib
-        with open(os.path.join(d, "config.toml"), "rb") as f:
-            mass = f_density(tomllib.load(f)) * math.pi * dp ** 3 / 4.0
-    except (ImportError, OSError, ValueError, KeyError):
-        pass
-    weight = mass * 9.81
-    segments = []
-    for c in contacts:
-        if c["j"] == "wall":
-            continue
-        pi, pj = packing[int(c["i"])], packing[int(c["j"])]
-        xi, zi, xj, zj = (number(pi["x"]), number(pi["z"]), number(pj["x"]), number(pj["z"]))
-        xj -= width_x * round((xj - xi) / width_x)
-        f = math.sqrt(number(c["fn"]) ** 2 + number(c["ftx"]) ** 2 + number(c["fty"]) ** 2 +
-                      number(c["ftz"]) ** 2)
-        segments.append(((xi / dp, zi / dp), (xj / dp, zj / dp), f / weight))
+    segments = [((xi, zi), (xj, zj), f) for xi, zi, xj, zj, f in network]
     if not segments:
         return None
     from matplotlib.collections import LineCollection
@@ -348,10 +320,6 @@ def force_network(sweep, out, ratio):
     ax.set_ylabel("z / d_p")
     ax.set_title(f"Fig. 13: force network, L/D = {ratio:g}")
     return save(fig, out, f"fig13_force_network_ar{ratio:g}.png")
-
-
-def f_density(config):
-    return float(config["particles"]["density"])
 
 
 def fig_time(sweep, out):

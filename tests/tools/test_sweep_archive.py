@@ -7,6 +7,7 @@ back into a sweep directory must be one that `cylpack sweep` keeps as done (the 
 """
 import gzip
 import json
+import math
 import os
 import pathlib
 import shutil
@@ -15,7 +16,10 @@ import sys
 import tempfile
 import unittest
 
-SCRIPT = pathlib.Path(__file__).resolve().parents[2] / "tools" / "sweep_archive.py"
+TOOLS = pathlib.Path(__file__).resolve().parents[2] / "tools"
+SCRIPT = TOOLS / "sweep_archive.py"
+sys.path.insert(0, str(TOOLS))
+from sweep_cases import force_network_segments  # noqa: E402
 BINARY = os.environ.get("CYLPACK_BINARY")
 
 CURVES = ("rdf.csv", "theta_z_hist.csv", "stack_sizes.csv", "force_pdf_log.csv")
@@ -117,7 +121,35 @@ class SweepArchive(unittest.TestCase):
         self.sweep.mkdir()
         result = run(self.sweep, self.dest, "--with-packing", "1.0,abc")
         self.assertNotEqual(result.returncode, 0)
-        self.assertIn("not a list of numbers", result.stderr)
+        self.assertIn("--with-packing: not a list of numbers", result.stderr)
+
+    def test_force_network_by_hand_and_read_back_from_the_archive(self):
+        # Box 0.1 m wide in x, d_p = 0.01 m, density 2000: m g = 2000 pi 1e-6 / 4 * 9.81 N.
+        # Particle 2 sits across the periodic boundary from 1: its minimum image is at x = -0.002.
+        case = self.sweep / "ar1.0"
+        write_case(case, config_text="[particles]\ndensity = 2000.0\n")
+        (case / "analysis.json").write_text(json.dumps(
+            {"packing": {"packing_density": 0.64},
+             "run": {"box_width_x_m": 0.1, "equivalent_diameter_m": 0.01}}))
+        (case / "packing.csv").write_text("id,x,y,z\n1,0.004,0.0,0.02\n2,0.098,0.0,0.03\n")
+        (case / "contacts.csv").write_text(
+            "i,j,fn,ftx,fty,ftz\n1,2,3.0,0.0,4.0,0.0\n1,wall,9.0,0.0,0.0,0.0\n")
+        weight = 2000.0 * math.pi * 0.01 ** 3 / 4.0 * 9.81
+        expected = [(0.4, 2.0, -0.2, 3.0, 5.0 / weight)]
+        for got, want in zip(force_network_segments(case), expected, strict=True):
+            for g, w in zip(got, want):
+                self.assertAlmostEqual(g, w, places=12)
+        result = run(self.sweep, self.dest)  # 1.0 is in the default Fig. 13 set
+        self.assertEqual(result.returncode, 0, result.stderr)
+        archived = self.dest / "ar1.0"
+        self.assertTrue((archived / "force_network.csv.gz").is_file())
+        self.assertFalse((archived / "packing.csv").exists())
+        for got, want in zip(force_network_segments(archived), expected, strict=True):
+            for g, w in zip(got, want):
+                self.assertAlmostEqual(g / w, 1.0, places=5)  # 6 significant digits kept
+        # Not in the set: no network.
+        result = run(self.sweep, self.root / "none", "--force-network", "0.5")
+        self.assertFalse((self.root / "none" / "ar1.0" / "force_network.csv.gz").exists())
 
     @unittest.skipUnless(BINARY, "CYLPACK_BINARY not set (ctest sets it)")
     def test_restored_case_is_kept_as_done_by_the_sweep(self):
