@@ -12,7 +12,7 @@ DEST/<case>/ with what the sweep's tables and report need and nothing large:
 and leaves out packing.csv, contacts.csv and particle_measures.csv (3, 8 and 2 MB at N = 10,000),
 checkpoints, VTK files and the per-case report. For the L/D of --force-network (default the five
 of the paper's Fig. 13) it adds force_network.csv.gz, the segments that Fig. 13 draws (centres of
-each touching pair in the x-z plane, in d_p, and |f| in m g, 6 digits; ~0.7 MB), which
+each touching pair in the x-z plane, in d_p, and |f| in m g, 6 digits; ~0.5 MB), which
 tools/sweep_report.py reads where the packing is absent. For the L/D of --with-packing it keeps
 packing.csv and contacts.csv themselves, gzip-compressed (~5 MB a case), for analyses to come.
 
@@ -70,25 +70,28 @@ def files_to_keep(case):
     return names
 
 
-def gzip_copy(source, target):
-    """Deterministic gzip (no name, mtime 0): the same file gives the same bytes."""
-    with open(source, "rb") as raw, open(target, "wb") as out:
+def write_gzip(target, write):
+    """Deterministic gzip (no name, mtime 0): the same content gives the same bytes. write(f)
+    fills the open compressed stream."""
+    with open(target, "wb") as out:
         with gzip.GzipFile(filename="", mode="wb", fileobj=out, mtime=0) as packed:
-            shutil.copyfileobj(raw, packed)
+            write(packed)
+
+
+def gzip_copy(source, target):
+    with open(source, "rb") as raw:
+        write_gzip(target, lambda packed: shutil.copyfileobj(raw, packed))
 
 
 def write_force_network(case, target):
-    """The force network of the case, gzip-compressed deterministically; False where the case
-    has no packing to draw it from."""
+    """The force network of the case, gzip-compressed; nothing where the case has no packing to
+    draw it from."""
     segments = force_network_segments(case)
     if segments is None:
-        return False
+        return
     lines = [",".join(FORCE_NETWORK_HEADER)]
     lines += [",".join(f"{v:.6g}" for v in segment) for segment in segments]
-    with open(target, "wb") as out:
-        with gzip.GzipFile(filename="", mode="wb", fileobj=out, mtime=0) as packed:
-            packed.write(("\n".join(lines) + "\n").encode())
-    return True
+    write_gzip(target, lambda packed: packed.write(("\n".join(lines) + "\n").encode()))
 
 
 def archive_case(case, target, with_packing, with_network):
