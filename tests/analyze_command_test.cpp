@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -422,3 +423,28 @@ TEST_F(AnalyzeCommand, PerParticleFileAndCurvesHoldTheHandKnownValues) {
 }
 
 }  // namespace
+
+// --threads sets the analysis's OpenMP team, which analysis.json and the summary state, and the
+// numbers do not depend on it (integer counts and per-pair flags, summed in a fixed order): every
+// file but analysis.json's timing block is byte-identical between 1 and 2 threads.
+TEST_F(AnalyzeCommand, ThreadCountIsStatedAndChangesNoNumber) {
+    std::map<int, std::map<std::string, std::string>> files;
+    std::map<int, nlohmann::json> analyses;
+    for (int threads : {1, 2}) {
+        const CommandResult run = analyze(" --threads " + std::to_string(threads));
+        ASSERT_EQ(run.status, 0) << run.err;
+        EXPECT_NE(run.out.find(" s, " + std::to_string(threads) + " threads\n"), std::string::npos)
+            << run.out;
+        nlohmann::json j = analysis();
+        EXPECT_EQ(j["timing"]["threads"].get<int>(), threads);
+        j.erase("timing");
+        analyses[threads] = j;
+        for (const auto& entry : fs::directory_iterator(dir_))
+            if (entry.path().extension() == ".csv")
+                files[threads][entry.path().filename().string()] = read_text(entry.path());
+    }
+    EXPECT_EQ(analyses[1], analyses[2]);
+    EXPECT_GT(files[1].size(), 10u);
+    EXPECT_EQ(files[1], files[2]);
+    EXPECT_NE(analyze(" --threads -1").status, 0);
+}

@@ -301,7 +301,8 @@ def key_numbers(analysis):
          if a["run"].get("particle_weight_N") else "–"),
         ("fraction f > 2⟨f⟩ / f < 0.2⟨f⟩", "%.3f / %.3f" % (
             a["forces"]["fraction_above_2_mean"], a["forces"]["fraction_below_0.2_mean"])),
-        ("analysis time", "%.3f s" % a["timing"]["analysis_s"]),
+        ("analysis time", "%.3f s" % a["timing"]["analysis_s"]
+         + (", %d threads" % a["timing"]["threads"] if "threads" in a["timing"] else "")),
     ]
     return rows
 

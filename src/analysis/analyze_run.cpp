@@ -239,6 +239,7 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) 
     a.lengths = std::move(lengths);
     a.analysis_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    a.threads = omp_get_max_threads();
     return a;
 }
 
@@ -347,7 +348,7 @@ nlohmann::ordered_json analysis_json(const RunAnalysis& a) {
     forces["log_below_range"] = a.forces_slab.logarithmic.below_range;
     forces["log_above_range"] = a.forces_slab.logarithmic.above_range;
     j["forces"] = forces;
-    j["timing"] = {{"analysis_s", a.analysis_seconds}};
+    j["timing"] = {{"analysis_s", a.analysis_seconds}, {"threads", a.threads}};
     return j;
 }
 
@@ -512,7 +513,7 @@ std::string analysis_summary(const RunAnalysis& a) {
     add("<f>, >2<f>, <0.2<f> (slab)",
         f("%.4g N, %.3f, %.3f", a.forces_slab.mean_force, a.forces_slab.fraction_above_two_mean,
           a.forces_slab.fraction_below_fifth_mean));
-    add("analysis time", f("%.3f s, %d threads", a.analysis_seconds, omp_get_max_threads()));
+    add("analysis time", f("%.3f s, %d threads", a.analysis_seconds, a.threads));
     return out;
 }
 

@@ -91,6 +91,7 @@ struct RunAnalysis {
     std::vector<int> coordination_by_particle;
     std::vector<char> in_slab, in_bottom_layer;
     double analysis_seconds = 0.0;
+    int threads = 1;  // OpenMP threads the analysis ran with
 };
 
 // Runs every measure. Throws std::invalid_argument (from the measures) for a bed too low for

@@ -1,5 +1,6 @@
 // `cylpack report RUN`: plots, rendered pictures and index.html of a run, by tools/report.py.
 #include <sys/wait.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -226,6 +227,7 @@ void add_report_command(CLI::App& app, int& exit_code) {
         std::string run;
         ReportSettings settings;
         bool no_render = false;
+        int threads = 0;
     };
     auto arguments = std::make_shared<Arguments>();
     command
@@ -236,8 +238,14 @@ void add_report_command(CLI::App& app, int& exit_code) {
                       "Write the POV-Ray scenes but do not render them");
     command->add_flag("--reanalyze", arguments->settings.reanalyze,
                       "Run the analysis again even when analysis.json is current");
+    command
+        ->add_option("--threads", arguments->threads,
+                     "Threads of the analysis, 0 = OpenMP's default (OMP_NUM_THREADS, else all "
+                     "cores); the numbers are the same for any count")
+        ->check(CLI::NonNegativeNumber);
     command->footer(help_footer);
     command->callback([&exit_code, arguments] {
+        if (arguments->threads > 0) omp_set_num_threads(arguments->threads);
         arguments->settings.render = !arguments->no_render;
         exit_code = make_report(arguments->run, arguments->settings, std::cout, std::cerr);
     });

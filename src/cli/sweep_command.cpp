@@ -46,9 +46,10 @@ using sweep::CaseState;
 
 constexpr const char* help_footer = R"(
 Every case is `cylpack pour [BASE] --set <SWEEP [set]> --set <--set> --set particles.aspect_ratio=X
---set run.seed=S --out DIR/<case>` then `cylpack analyze DIR/<case>`, run as child processes of
-this binary (their output goes to DIR/<case>/sweep_child.log). Case directories are ar<L/D> for
-replica 0 and ar<L/D>_r<k> for replica k; replica 0 takes the base seed, replica k a hash of it.
+--set run.seed=S --out DIR/<case>` then `cylpack analyze DIR/<case> --threads T`, run as child
+processes of this binary (their output goes to DIR/<case>/sweep_child.log). Case directories are
+ar<L/D> for replica 0 and ar<L/D>_r<k> for replica k; replica 0 takes the base seed, replica k a
+hash of it.
 
 Resume: run the same command again. A case whose summary.json and analysis.json are complete is
 kept; one with summary.json only is analysed; one with checkpoint.bin but no summary.json is
@@ -145,9 +146,9 @@ std::string python_interpreter() {
 
 // Starts `arguments` with stdout and stderr appended to log_path, in a process group of its own
 // (so that an interrupt reaches it through this process, which stops it cleanly), and with
-// OMP_NUM_THREADS = threads in its environment: a case's pour takes --threads itself, but its
-// analysis (`cylpack analyze`, parallel in places) would otherwise take every core beside the
-// other jobs.
+// OMP_NUM_THREADS = threads in its environment: a case's pour and analysis take --threads
+// themselves, and the variable also holds anything they start (OpenMP's default would otherwise
+// take every core beside the other jobs).
 pid_t spawn(const std::vector<std::string>& arguments, const fs::path& log_path, int threads) {
     {
         std::ofstream log(log_path, std::ios::app);
@@ -293,7 +294,8 @@ class Sweep {
             const CaseState state = r.inspection.state;
             const Config& config = r.plan->config;
             if (state == CaseState::analyze) {
-                args.insert(args.end(), {"analyze", r.directory.string()});
+                args.insert(args.end(), {"analyze", r.directory.string(), "--threads",
+                                         std::to_string(split_.threads)});
             } else if (state == CaseState::resume) {
                 args.insert(
                     args.end(),
