@@ -397,7 +397,8 @@ def write_index(sweep, out, figures):
              "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}"
              "td,th{padding:2px 8px;border-bottom:1px solid #ddd;text-align:right}"
              "img{max-width:100%}</style></head><body>",
-             f"<h1>cylpack sweep: {html.escape(os.path.basename(os.path.abspath(sweep.directory)))}</h1>",
+             "<h1>cylpack sweep: %s</h1>"
+             % html.escape(os.path.basename(os.path.abspath(sweep.directory))),
              f"<p>{len(sweep.done)} cases done of {len(sweep.manifest['cases'])}; "
              f"{sweep.manifest.get('replicas', 1)} replica(s) per L/D, base seed "
              f"{sweep.manifest.get('base_seed')}. Every scalar per L/D with its spread: "
