@@ -9,8 +9,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <map>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -422,8 +422,6 @@ TEST_F(AnalyzeCommand, PerParticleFileAndCurvesHoldTheHandKnownValues) {
     EXPECT_NEAR(std::stod(curves.rows.back().fields[0]), 10.0, 1e-12);
 }
 
-}  // namespace
-
 // --threads sets the analysis's OpenMP team, which analysis.json and the summary state, and the
 // numbers do not depend on it (integer counts and per-pair flags, summed in a fixed order): every
 // file but analysis.json's timing block is byte-identical between 1 and 2 threads.
@@ -448,3 +446,5 @@ TEST_F(AnalyzeCommand, ThreadCountIsStatedAndChangesNoNumber) {
     EXPECT_EQ(files[1], files[2]);
     EXPECT_NE(analyze(" --threads -1").status, 0);
 }
+
+}  // namespace

@@ -1,6 +1,4 @@
 // `cylpack analyze RUN`: every measure of the paper's section 4 into RUN/analysis.json and CSVs.
-#include <omp.h>
-
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -44,13 +42,11 @@ unknown scenario labels, ids out of range) name file, line and column; the exit 
 struct AnalyzeArguments {
     std::string run;
     std::optional<double> slab_bottom, slab_top;
-    int threads = 0;  // 0: OpenMP's default (OMP_NUM_THREADS, else every core)
     analysis::AnalysisOptions options;
 };
 
 int run_analyze(AnalyzeArguments arguments) {
     const auto start = std::chrono::steady_clock::now();
-    if (arguments.threads > 0) omp_set_num_threads(arguments.threads);  // same numbers for any
     io::RunData run;
     try {
         run = io::read_run(arguments.run);
@@ -116,11 +112,7 @@ void add_analyze_command(CLI::App& app, int& exit_code) {
         ->add_option("--local-rdf-bin", arguments->options.local_rdf_bin_over_dp,
                      "Local RDF bin width in units of d_p (default 0.005)")
         ->check(CLI::PositiveNumber);
-    command
-        ->add_option("--threads", arguments->threads,
-                     "Worker threads, 0 = OpenMP's default (OMP_NUM_THREADS, else all cores); "
-                     "the numbers are the same for any count")
-        ->check(CLI::NonNegativeNumber);
+    add_openmp_threads_option(*command);
     command->footer(help_footer);
     command->callback([&exit_code, arguments] { exit_code = run_analyze(*arguments); });
 }

@@ -42,4 +42,9 @@ int make_report(const std::filesystem::path& run, const ReportSettings& settings
 
 void add_sweep_command(CLI::App& app, int& exit_code);
 
+// `--threads N` on a command whose parallel work runs on OpenMP's default team (analyze, report):
+// a positive N sets that team as the command line is parsed; 0 keeps OpenMP's default
+// (OMP_NUM_THREADS, else every core). The numbers are the same for any count.
+void add_openmp_threads_option(CLI::App& command);
+
 }  // namespace cylpack::cli

@@ -1,6 +1,6 @@
 // `cylpack report RUN`: plots, rendered pictures and index.html of a run, by tools/report.py.
-#include <sys/wait.h>
 #include <omp.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -219,6 +219,18 @@ int make_report(const fs::path& run, const ReportSettings& settings, std::ostrea
     return 0;
 }
 
+void add_openmp_threads_option(CLI::App& command) {
+    command
+        .add_option_function<int>(
+            "--threads",
+            [](int threads) {
+                if (threads > 0) omp_set_num_threads(threads);
+            },
+            "Worker threads, 0 = OpenMP's default (OMP_NUM_THREADS, else all cores); the "
+            "numbers are the same for any count")
+        ->check(CLI::NonNegativeNumber);
+}
+
 void add_report_command(CLI::App& app, int& exit_code) {
     auto* command = app.add_subcommand(
         "report",
@@ -227,7 +239,6 @@ void add_report_command(CLI::App& app, int& exit_code) {
         std::string run;
         ReportSettings settings;
         bool no_render = false;
-        int threads = 0;
     };
     auto arguments = std::make_shared<Arguments>();
     command
@@ -238,14 +249,9 @@ void add_report_command(CLI::App& app, int& exit_code) {
                       "Write the POV-Ray scenes but do not render them");
     command->add_flag("--reanalyze", arguments->settings.reanalyze,
                       "Run the analysis again even when analysis.json is current");
-    command
-        ->add_option("--threads", arguments->threads,
-                     "Threads of the analysis, 0 = OpenMP's default (OMP_NUM_THREADS, else all "
-                     "cores); the numbers are the same for any count")
-        ->check(CLI::NonNegativeNumber);
+    add_openmp_threads_option(*command);
     command->footer(help_footer);
     command->callback([&exit_code, arguments] {
-        if (arguments->threads > 0) omp_set_num_threads(arguments->threads);
         arguments->settings.render = !arguments->no_render;
         exit_code = make_report(arguments->run, arguments->settings, std::cout, std::cerr);
     });
