@@ -486,6 +486,81 @@ TEST(SweepCommand, DryRunListsCasesAndSplit) {
     EXPECT_FALSE(fs::exists(root / "s"));
 }
 
+// A directory holding more replicas at one L/D than the sweep plans (an earlier `--replicas 2`
+// there): the done one with the planned config is counted in sweep.csv and the manifest, the
+// others are named with the reason and left out. The cases are written by hand (config.toml from
+// the plan, summary.json, analysis.json), so nothing pours; the expected mean and spread are the
+// hand-computed ones of the written densities.
+TEST(SweepCommand, ReplicasBeyondThePlanFoundDoneAreCounted) {
+    const fs::path out = fresh_directory("extra") / "sweep";
+    SweepSettings settings;
+    settings.aspect_ratios = {1.0};
+    settings.replicas = 3;
+    for (const char* set : {"particles.count=60", "box.width_x=0.035", "box.width_y=0.035",
+                            "box.height=0.25"})
+        settings.overrides.push_back({set, std::string("--set ") + set});
+    const SweepPlan plan = plan_sweep(settings);
+    ASSERT_EQ(plan.cases.size(), 3u);
+    const auto write_case = [&](const std::string& name, const cylpack::Config& config,
+                                double density) {
+        fs::create_directories(out / name);
+        write_text(out / name / "config.toml", cylpack::to_toml(config));
+        write_text(out / name / "summary.json", R"({"settle_reason": "settled", "steps": 10})");
+        write_text(out / name / "analysis.json",
+                   "{\"packing\": {\"packing_density\": " + std::to_string(density) + "}}");
+    };
+    write_case("ar1.0", plan.cases[0].config, 0.60);
+    write_case("ar1.0_r1", plan.cases[1].config, 0.64);  // replica 1's config: counted
+    write_case("ar1.0_r2", plan.cases[0].config, 0.70);  // replica 0's seed: another config
+    fs::create_directories(out / "ar1.0_r4");
+    write_text(out / "ar1.0_r4" / "checkpoint.bin", "x");  // not done
+    write_case("ar1.0_r01", plan.cases[1].config, 0.70);  // no case's name
+    write_case("ar2.0_r1", plan.cases[1].config, 0.70);   // an L/D not in the sweep
+
+    const auto r = run_captured(CYLPACK_BINARY,
+                                "sweep --aspect-ratios 1 " + tiny_sets + "--no-report --out '" +
+                                    out.string() + "'",
+                                out.string() + "_capture");
+    ASSERT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("1 done, 0 to run"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("1 more replica found done in " + out.string() +
+                         ", counted in the tables: ar1.0_r1\n"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("not counted: ar1.0_r2: another config (run.seed: 1 there, " +
+                         std::to_string(plan.cases[2].seed) + " in the sweep)"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("not counted: ar1.0_r4: resume, not done (run it with --replicas 5)"),
+              std::string::npos)
+        << r.out;
+    EXPECT_EQ(r.out.find("r01"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("ar2.0"), std::string::npos) << r.out;
+
+    const auto table = cylpack::io::parse_csv(read_text(out / "sweep.csv"));
+    ASSERT_EQ(table.rows.size(), 1u);
+    EXPECT_EQ(field(table, 0, "cases"), 2.0);
+    EXPECT_EQ(field(table, 0, "packing.packing_density.n"), 2.0);
+    EXPECT_NEAR(field(table, 0, "packing.packing_density.mean"), 0.62, 1e-12);
+    EXPECT_NEAR(field(table, 0, "packing.packing_density.std"), std::sqrt(2 * 0.02 * 0.02), 1e-12);
+    const auto per_case = cylpack::io::parse_csv(read_text(out / "sweep_cases.csv"));
+    ASSERT_EQ(per_case.rows.size(), 2u);
+    EXPECT_EQ(per_case.rows[1].fields[0], "ar1.0_r1");
+    const auto manifest = nlohmann::json::parse(read_text(out / "sweep.json"));
+    EXPECT_EQ(manifest["replicas"], 1);
+    ASSERT_EQ(manifest["cases"].size(), 2u);
+    EXPECT_EQ(manifest["cases"][0]["planned"], true);
+    EXPECT_EQ(manifest["cases"][1]["name"], "ar1.0_r1");
+    EXPECT_EQ(manifest["cases"][1]["planned"], false);
+    EXPECT_EQ(manifest["cases"][1]["seed"], plan.cases[1].seed);
+    EXPECT_EQ(manifest["cases"][1]["state"], "done");
+
+    EXPECT_EQ(replicas_beyond_plan(out, 1.0, 1), (std::vector<int>{1, 2, 4}));
+    EXPECT_EQ(replicas_beyond_plan(out, 1.0, 2), (std::vector<int>{2, 4}));
+    EXPECT_EQ(replicas_beyond_plan(out, 2.0, 1), (std::vector<int>{1}));
+    EXPECT_TRUE(replicas_beyond_plan(out / "absent", 1.0, 1).empty());
+}
+
 TEST(SweepCommand, BadSweepFileExitsWithOne) {
     const fs::path root = fresh_directory("badfile");
     write_text(root / "s.toml", "[sweep]\nreplicas = 0\n");

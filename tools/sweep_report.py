@@ -107,9 +107,18 @@ def errorbar(ax, sweep, key, label, **style):
     ax.errorbar(xs, ys, yerr=es, capsize=3, label=label, **style)
 
 
+def extra_note(sweep):
+    extra = [c["name"] for c in sweep.done if not c.get("planned", True)]
+    return f" and {len(extra)} more found done ({', '.join(extra)})" if extra else ""
+
+
 def ld_legend_note(sweep):
-    n = sweep.manifest.get("replicas", 1)
-    return f"cylpack DEM (mean ± std over {n} replica{'s' if n != 1 else ''})"
+    # Replicas found on disk beyond the planned ones count too, so n may differ between L/D.
+    ns = sorted({int(n) for n in sweep.column("packing.packing_density", "n") if not math.isnan(n)})
+    if not ns:
+        ns = [sweep.manifest.get("replicas", 1)]
+    n = str(ns[0]) if len(ns) == 1 else f"{ns[0]}-{ns[-1]}"
+    return f"cylpack DEM (mean ± std over {n} replica{'s' if n != '1' else ''} per L/D)"
 
 
 def fig04a(sweep, ax_out):
@@ -400,7 +409,8 @@ def write_index(sweep, out, figures):
              "<h1>cylpack sweep: %s</h1>"
              % html.escape(os.path.basename(os.path.abspath(sweep.directory))),
              f"<p>{len(sweep.done)} cases done of {len(sweep.manifest['cases'])}; "
-             f"{sweep.manifest.get('replicas', 1)} replica(s) per L/D, base seed "
+             f"{sweep.manifest.get('replicas', 1)} replica(s) per L/D planned"
+             f"{extra_note(sweep)}, base seed "
              f"{sweep.manifest.get('base_seed')}. Every scalar per L/D with its spread: "
              "<a href='../sweep.csv'>sweep.csv</a>; per case: "
              "<a href='../sweep_cases.csv'>sweep_cases.csv</a>.</p>",

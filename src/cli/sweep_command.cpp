@@ -15,6 +15,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -219,6 +220,57 @@ class Sweep {
         }
     }
 
+    // Replicas beyond the plan found in the directory (an earlier sweep's with more replicas at
+    // some L/D): each done one whose config is the one the plan would give it joins the tables
+    // and the manifest, so that those L/D get their spread; the sweep never runs them. Returns a
+    // line for each one left out and why.
+    std::vector<std::string> adopt_extra_replicas(const sweep::SweepSettings& settings) {
+        std::vector<std::string> left_out;
+        for (double aspect_ratio : ratios())
+            for (int replica :
+                 sweep::replicas_beyond_plan(directory_, aspect_ratio, plan_.replicas)) {
+                sweep::SweepCase planned = sweep::plan_replica(settings, aspect_ratio, replica);
+                CaseRun run;
+                run.directory = directory_ / planned.name;
+                run.inspection = sweep::inspect_case(run.directory, planned.config);
+                run.initial = run.inspection.state;
+                if (!run.inspection.config_differences.empty()) {
+                    std::string text = planned.name + ": another config (";
+                    for (std::size_t k = 0; k < run.inspection.config_differences.size(); ++k)
+                        text += (k ? "; " : "") + run.inspection.config_differences[k];
+                    left_out.push_back(text + ")");
+                } else if (run.inspection.state != CaseState::done) {
+                    left_out.push_back(planned.name + ": " +
+                                       sweep::case_state_name(run.inspection.state) +
+                                       ", not done (run it with --replicas " +
+                                       std::to_string(replica + 1) + ")");
+                } else {
+                    extra_plans_.push_back(std::move(planned));
+                    run.plan = &extra_plans_.back();
+                    extras_.push_back(std::move(run));
+                }
+            }
+        return left_out;
+    }
+    const std::vector<CaseRun>& extras() const { return extras_; }
+
+    // Planned cases and adopted extra replicas, by L/D as planned, then replica.
+    std::vector<const CaseRun*> all_cases() const {
+        std::vector<const CaseRun*> all;
+        for (const auto& r : cases_) all.push_back(&r);
+        for (const auto& r : extras_) all.push_back(&r);
+        const auto ratio_list = ratios();
+        const auto position = [&](const CaseRun* r) {
+            return std::find(ratio_list.begin(), ratio_list.end(), r->plan->aspect_ratio) -
+                   ratio_list.begin();
+        };
+        std::stable_sort(all.begin(), all.end(), [&](const CaseRun* a, const CaseRun* b) {
+            return std::pair(position(a), a->plan->replica) <
+                   std::pair(position(b), b->plan->replica);
+        });
+        return all;
+    }
+
     int count(CaseState state) const {
         return static_cast<int>(std::count_if(cases_.begin(), cases_.end(), [&](const CaseRun& r) {
             return r.inspection.state == state && !r.running;
@@ -239,19 +291,17 @@ class Sweep {
             plan_.base ? nlohmann::ordered_json(plan_.base->string()) : nlohmann::ordered_json();
         j["base_seed"] = plan_.base_seed;
         j["replicas"] = plan_.replicas;
-        std::vector<double> ratios;
-        for (const auto& c : plan_.cases)
-            if (std::find(ratios.begin(), ratios.end(), c.aspect_ratio) == ratios.end())
-                ratios.push_back(c.aspect_ratio);
-        j["aspect_ratios"] = ratios;
+        j["aspect_ratios"] = ratios();
         j["jobs"] = split_.jobs;
         j["threads_per_case"] = split_.threads;
         auto list = nlohmann::ordered_json::array();
-        for (const auto& r : cases_) {
+        for (const CaseRun* run : all_cases()) {
+            const CaseRun& r = *run;
             nlohmann::ordered_json c;
             c["name"] = r.plan->name;
             c["aspect_ratio"] = r.plan->aspect_ratio;
             c["replica"] = r.plan->replica;
+            c["planned"] = r.plan->replica < plan_.replicas;
             c["seed"] = r.plan->seed;
             c["particle_count"] = r.plan->config.particles.count;
             c["time_step_s"] = r.plan->time_step;
@@ -449,11 +499,21 @@ class Sweep {
         return seconds / cost * remaining / split_.jobs;
     }
 
+    std::vector<double> ratios() const {
+        std::vector<double> list;
+        for (const auto& c : plan_.cases)
+            if (std::find(list.begin(), list.end(), c.aspect_ratio) == list.end())
+                list.push_back(c.aspect_ratio);
+        return list;
+    }
+
     sweep::SweepPlan plan_;
     fs::path directory_;
     sweep::ParallelSplit split_;
     fs::path executable_;
     std::vector<CaseRun> cases_;
+    std::deque<sweep::SweepCase> extra_plans_;  // a deque: extras_ point into it
+    std::vector<CaseRun> extras_;
 };
 
 int run_sweep(const SweepOptions& options) {
@@ -554,6 +614,23 @@ int run_sweep(const SweepOptions& options) {
                      split.threads == 1 ? "" : "s", cores,
                      split.oversubscribed ? " (oversubscribed: jobs x threads > cores)" : "")
               << std::endl;
+    std::vector<std::string> extras_left_out;
+    try {
+        extras_left_out = runner.adopt_extra_replicas(settings);
+    } catch (const sweep::SweepError& error) {
+        std::cerr << "cylpack sweep: " << error.what() << '\n';
+        return 1;
+    }
+    if (!runner.extras().empty()) {
+        std::string names;
+        for (const auto& r : runner.extras()) names += (names.empty() ? "" : ", ") + r.plan->name;
+        std::cout << format("sweep: %zu more replica%s found done in %s, counted in the tables: ",
+                            runner.extras().size(), runner.extras().size() == 1 ? "" : "s",
+                            directory.string().c_str())
+                  << names << std::endl;
+    }
+    for (const auto& line : extras_left_out)
+        std::cout << "sweep: not counted: " << line << std::endl;
     if (options.dry_run) {
         std::cout << "case,aspect_ratio,replica,seed,state,time_step_s,relative_cost\n";
         double max_cost = 0.0;
@@ -597,10 +674,10 @@ int run_sweep(const SweepOptions& options) {
 
     // Aggregation over the done cases.
     std::vector<sweep::CaseScalars> scalars;
-    for (const auto& r : runner.cases())
-        if (r.inspection.state == CaseState::done)
-            scalars.push_back(sweep::read_case_scalars(r.directory, r.plan->aspect_ratio,
-                                                       r.plan->replica, r.plan->seed));
+    for (const CaseRun* r : runner.all_cases())
+        if (r->inspection.state == CaseState::done)
+            scalars.push_back(sweep::read_case_scalars(r->directory, r->plan->aspect_ratio,
+                                                       r->plan->replica, r->plan->seed));
     try {
         io::write_file_atomic(directory / "sweep.csv", sweep::sweep_csv(scalars));
         io::write_file_atomic(directory / "sweep_cases.csv", sweep::sweep_cases_csv(scalars));

@@ -485,6 +485,12 @@ SweepPlan plan_sweep(const SweepSettings& settings) {
     return plan;
 }
 
+SweepCase plan_replica(SweepSettings settings, double aspect_ratio, int replica) {
+    settings.aspect_ratios = {aspect_ratio};
+    settings.replicas = replica + 1;
+    return plan_sweep(settings).cases.back();
+}
+
 std::vector<std::string> physics_differences(const Config& a, const Config& b) {
     std::vector<std::string> out;
     for (const KeyDifference& d : differing_keys(a, b))

@@ -135,6 +135,11 @@ struct SweepPlan {
 // overrides with the option to use instead.
 SweepPlan plan_sweep(const SweepSettings& settings);
 
+// The case that replica `replica` of `aspect_ratio` is in a sweep of these settings with enough
+// replicas (its seed, name and config): what a replica found on disk beyond the planned ones must
+// match to be counted. Throws SweepError as plan_sweep.
+SweepCase plan_replica(SweepSettings settings, double aspect_ratio, int replica);
+
 // Each key whose value differs between two configs, as "key: <a> vs <b>", leaving out the keys
 // that do not change a packing (run.max_time, run.max_steps, run.threads,
 // run.checkpoint_interval, output.*).

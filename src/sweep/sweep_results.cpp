@@ -149,6 +149,27 @@ std::vector<std::pair<std::string, double>> flatten_scalars(const nlohmann::orde
     return out;
 }
 
+std::vector<int> replicas_beyond_plan(const std::filesystem::path& sweep_directory,
+                                      double aspect_ratio, int planned_replicas) {
+    const std::string prefix = case_name(aspect_ratio, 0) + "_r";
+    std::vector<int> found;
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(sweep_directory, error)) {
+        const std::string name = entry.path().filename().string();
+        if (!name.starts_with(prefix) || !entry.is_directory(error)) continue;
+        const std::string digits = name.substr(prefix.size());
+        if (digits.empty() || digits.size() > 6 ||
+            !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+            continue;
+        const int replica = std::stoi(digits);
+        // "ar1.0_r01" is no case's name: only the spelling case_name gives counts.
+        if (replica >= planned_replicas && case_name(aspect_ratio, replica) == name)
+            found.push_back(replica);
+    }
+    std::sort(found.begin(), found.end());
+    return found;
+}
+
 CaseScalars read_case_scalars(const std::filesystem::path& directory, double aspect_ratio,
                               int replica, std::int64_t seed) {
     CaseScalars c;

@@ -30,6 +30,13 @@ struct CaseInspection {
     std::vector<std::string> config_differences;
 };
 
+// Replicas of one L/D found in a sweep directory beyond the planned ones: the indices k >=
+// planned_replicas, ascending, of the subdirectories named case_name(aspect_ratio, k) (e.g. an
+// earlier `--replicas 3` at a few L/D in the directory of a one-replica sweep). Nothing else is
+// checked; an absent directory has none.
+std::vector<int> replicas_beyond_plan(const std::filesystem::path& sweep_directory,
+                                      double aspect_ratio, int planned_replicas);
+
 // Reads directory/summary.json, analysis.json, checkpoint.bin and config.toml. A summary.json
 // or analysis.json that does not parse counts as absent (they are written atomically, so that
 // means a foreign or damaged file; the step that writes it runs again).
