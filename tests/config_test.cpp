@@ -211,6 +211,12 @@ TEST(ConfigFile, UnknownKeySuggestsTheNearestKnownKey) {
                        {"case.toml:2:", "unknown key 'box.seed'", "did you mean 'run.seed'?"});
     expect_one_problem(problems_of("seed = 3\n"),
                        {"unknown key 'seed'", "did you mean 'run.seed'?"});
+    // The table folded into the name (a habit of flat configs), in any table or none.
+    expect_one_problem(problems_of("[run]\nparticle_count = 500\n"),
+                       {"case.toml:2:", "unknown key 'run.particle_count'",
+                        "did you mean 'particles.count'?"});
+    expect_one_problem(problems_of("box_height = 1.0\n"),
+                       {"unknown key 'box_height'", "did you mean 'box.height'?"});
     // Nothing near: no guess.
     const auto far = problems_of("[particles]\ncolour = \"red\"\n");
     expect_one_problem(far, {"case.toml:2:", "unknown key 'particles.colour'"});

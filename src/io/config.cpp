@@ -327,7 +327,8 @@ std::size_t tolerated_edits(std::string_view name) {
 }
 
 // The known key nearest to an unknown "table.name" (or bare "name"), if it is near enough: by edit
-// distance of the names, one more when the table differs, or a name the unknown one begins.
+// distance of the names (or of the unknown name and "table_name"), one more when the table
+// differs, or a name the unknown one begins.
 std::optional<std::string_view> suggest_key(std::string_view unknown) {
     const auto dot = unknown.rfind('.');
     const std::string_view table = dot == std::string_view::npos ? "" : unknown.substr(0, dot);
@@ -335,7 +336,11 @@ std::optional<std::string_view> suggest_key(std::string_view unknown) {
     std::optional<std::string_view> best;
     std::size_t best_score = tolerated_edits(name) + 1;
     for (const auto& key : key_table) {
-        std::size_t score = edit_distance(name, key.name()) + (key.table() == table ? 0 : 1);
+        const std::size_t table_penalty = key.table() == table ? 0 : 1;
+        std::size_t score = edit_distance(name, key.name()) + table_penalty;
+        // The table folded into the name: "run.particle_count" for particles.count.
+        const std::string folded = std::string(key.table()) + "_" + std::string(key.name());
+        score = std::min(score, edit_distance(name, folded) + table_penalty);
         if (name.size() >= 4 && key.name().starts_with(name))
             score = std::min<std::size_t>(score, 1);
         if (score < best_score) {
