@@ -457,8 +457,11 @@ TEST(SweepCommand, TinySweepRunsResumesAndReports) {
     EXPECT_NE(third.out.find("ar0.5 analysing"), std::string::npos) << third.out;
     EXPECT_EQ(fs::last_write_time(out / "ar0.5" / "summary.json"), summary_time);
     EXPECT_TRUE(fs::exists(out / "ar1.0" / "analysis.json"));
-    EXPECT_NE(read_text(out / "ar1.0" / "sweep_child.log").find("pour --resume"),
-              std::string::npos);
+    const std::string child_log = read_text(out / "ar1.0" / "sweep_child.log");
+    EXPECT_NE(child_log.find("pour --resume"), std::string::npos) << child_log;
+    // --no-report reaches the case's pour: no report of its own either.
+    EXPECT_NE(child_log.find("--no-report\n", child_log.find("pour --resume")), std::string::npos)
+        << child_log;
     // The checkpoint was the end state, so the resumed run ends where the first one did.
     EXPECT_EQ(read_text(out / "ar1.0" / "packing.csv"), packing_before);
 

@@ -204,6 +204,9 @@ class Sweep {
     Sweep& operator=(const Sweep&) = delete;
 
     void set_split(sweep::ParallelSplit split) { split_ = split; }
+    // Without figures (--no-report) the cases' pours skip their own report too (its POV-Ray
+    // pictures are ~20 s of a 10,000-particle case).
+    void set_case_reports(bool on) { case_reports_ = on; }
 
     std::vector<CaseRun>& cases() { return cases_; }
     const sweep::SweepPlan& plan() const { return plan_; }
@@ -354,12 +357,14 @@ class Sweep {
                      "run.max_time=" + io_number(config.run.max_time), "--set",
                      "run.max_steps=" + std::to_string(config.run.max_steps), "--set",
                      "run.checkpoint_interval=" + io_number(config.run.checkpoint_interval)});
+                if (!case_reports_) args.push_back("--no-report");
             } else {
                 args.push_back("pour");
                 if (plan_.base) args.push_back(fs::absolute(*plan_.base).string());
                 for (const auto& o : r.plan->overrides) args.insert(args.end(), {"--set", o});
                 args.insert(args.end(), {"--threads", std::to_string(split_.threads), "--out",
                                          r.directory.string()});
+                if (!case_reports_) args.push_back("--no-report");
             }
             const pid_t pid = spawn(args, r.directory / "sweep_child.log", split_.threads);
             if (pid < 0) {
@@ -512,6 +517,7 @@ class Sweep {
     sweep::ParallelSplit split_;
     fs::path executable_;
     std::vector<CaseRun> cases_;
+    bool case_reports_ = true;
     std::deque<sweep::SweepCase> extra_plans_;  // a deque: extras_ point into it
     std::vector<CaseRun> extras_;
 };
@@ -580,6 +586,7 @@ int run_sweep(const SweepOptions& options) {
     const fs::path executable = fs::read_symlink("/proc/self/exe");
 
     Sweep runner(std::move(plan), directory, executable);
+    runner.set_case_reports(report);
     runner.inspect();
     std::vector<std::string> mismatches;
     for (const auto& r : runner.cases())
@@ -741,7 +748,8 @@ void add_sweep_command(CLI::App& app, int& exit_code) {
                      "Sweep directory (default runs/<sweep file stem>, or runs/sweep)")
         ->type_name("DIR");
     add_set_option(*command, options->overrides);
-    command->add_flag("--no-report", options->no_report, "Do not draw DIR/report/");
+    command->add_flag("--no-report", options->no_report,
+                      "Draw no figures: neither DIR/report/ nor each case's own report");
     command->add_flag("--dry-run", options->dry_run,
                       "Print the cases, their seeds and state, and the job split; run nothing");
     command->footer(help_footer);
