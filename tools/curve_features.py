@@ -11,11 +11,14 @@ its departure from the straight line through its two neighbours' means,
 
 with its standard error sqrt(se_k^2 + w_a^2 se_a^2 + w_b^2 se_b^2) (independent replicas) and
 z = dev / se. A cusp (a local dip) is dev < 0, a peak dev > 0; |z| below about 2 does not
-resolve either. With a handful of replicas the standard errors are themselves uncertain (the
+resolve either. With --pooled every L/D's standard error is sigma / sqrt(n), sigma the pooled
+standard deviation of one packing over all L/D with two or more replicas (the scatter taken as
+the same along the curve), so that L/D of one packing get one too and pairs do not lean on their
+own two-value spread. With a handful of replicas the standard errors are themselves uncertain (the
 95 % half-width of a mean of 6 is 2.6 se, Student's t with 5 degrees of freedom).
 
     python3 tools/curve_features.py SWEEP_DIR [SWEEP_DIR ...] [--key packing.packing_density]
-        [--from 0.8] [--to 1.3]
+        [--from 0.8] [--to 1.3] [--pooled]
 """
 import argparse
 import json
@@ -23,7 +26,7 @@ import math
 import pathlib
 import sys
 
-from sweep_cases import cases_by_aspect_ratio, mean_std_se, value_at
+from sweep_cases import cases_by_aspect_ratio, mean_std_se, pooled_std, value_at
 
 
 def main():
@@ -33,6 +36,8 @@ def main():
                         help="dotted key of analysis.json (default packing.packing_density)")
     parser.add_argument("--from", dest="lo", type=float, default=0.0)
     parser.add_argument("--to", dest="hi", type=float, default=100.0)
+    parser.add_argument("--pooled", action="store_true",
+                        help="standard errors from the pooled scatter of one packing")
     args = parser.parse_args()
 
     values = {}
@@ -51,6 +56,13 @@ def main():
     xs = sorted(values)
     stats = {x: mean_std_se(values[x]) for x in xs}
     print(f"{args.key} against L/D")
+    if args.pooled:
+        sigma, dof = pooled_std(values[x] for x in xs)
+        if dof == 0:
+            sys.exit("curve_features: --pooled needs an L/D with two or more replicas")
+        print(f"pooled standard deviation of one packing {sigma:.5f} ({dof} degrees of freedom); "
+              "se = that / sqrt(n)")
+        stats = {x: (m, s, sigma / math.sqrt(len(values[x]))) for x, (m, s, _) in stats.items()}
     print(f"{'L/D':>6} {'n':>3} {'mean':>9} {'std':>9} {'se':>9}")
     for x in xs:
         mean, std, se = stats[x]

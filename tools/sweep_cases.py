@@ -52,6 +52,20 @@ def mean_std_se(values):
     return mean, std, std / math.sqrt(n)
 
 
+def pooled_std(groups):
+    """Pooled sample standard deviation of several groups that share one scatter: the square root
+    of the summed squared deviations from each group's own mean over the summed n - 1; with its
+    degrees of freedom. Groups of one value add nothing; (nan, 0) when no group has two."""
+    squares, dof = 0.0, 0
+    for values in groups:
+        if len(values) < 2:
+            continue
+        mean = sum(values) / len(values)
+        squares += sum((v - mean) ** 2 for v in values)
+        dof += len(values) - 1
+    return (math.sqrt(squares / dof) if dof else float("nan")), dof
+
+
 FORCE_NETWORK = "force_network.csv.gz"
 FORCE_NETWORK_HEADER = ["xi_over_dp", "zi_over_dp", "xj_over_dp", "zj_over_dp", "f_over_mg"]
 
