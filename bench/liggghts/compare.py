@@ -223,6 +223,8 @@ def main():
                "--set", "particles.count=%d" % args.count, "--set", "box.width_x=%.9g" % width,
                "--set", "box.width_y=%.9g" % width, "--set", "box.height=%.9g" % height,
                "--set", "run.max_time=%.9g" % args.time, "--set", "output.vtk_frames=false",
+               # The simulation only, as LIGGGHTS runs it: no analysis and report after it.
+               "--no-analysis",
                # Run the whole simulated time, as LIGGGHTS does, for equal work.
                "--set", "settling.kinetic_energy_threshold=1e-30"]
         status, wall = run_timed(cmd, ".", os.path.join(args.out, "cylpack.log"))
