@@ -148,6 +148,26 @@ TEST(SweepPlan, CasesCarrySeedsNamesAndOverrides) {
     EXPECT_GT(plan.cases[0].cost, plan.cases[2].cost);
 }
 
+// One replica planned alone is the case a sweep with that many replicas plans for it.
+TEST(SweepPlan, OneReplicaAloneIsTheSweepsCase) {
+    SweepSettings settings;
+    settings.aspect_ratios = {0.5, 2.0};
+    settings.base_seed = 11;
+    settings.overrides = {{"particles.count=100", "--set particles.count=100"}};
+    const SweepCase alone = plan_replica(settings, 2.0, 3);
+    settings.replicas = 4;
+    const SweepPlan plan = plan_sweep(settings);
+    const SweepCase& in_sweep = plan.cases.at(7);
+    EXPECT_EQ(alone.name, "ar2.0_r3");
+    EXPECT_EQ(alone.name, in_sweep.name);
+    EXPECT_EQ(alone.replica, 3);
+    EXPECT_EQ(alone.seed, replica_seed(11, 3));
+    EXPECT_EQ(alone.seed, in_sweep.seed);
+    EXPECT_EQ(alone.overrides, in_sweep.overrides);
+    EXPECT_EQ(cylpack::to_toml(alone.config), cylpack::to_toml(in_sweep.config));
+    EXPECT_EQ(alone.time_step, in_sweep.time_step);
+}
+
 TEST(SweepPlan, ReservedAndInvalidOverridesAreRefusedWithTheirOrigin) {
     SweepSettings settings;
     settings.aspect_ratios = {1.0};

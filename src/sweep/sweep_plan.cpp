@@ -447,7 +447,7 @@ SweepPlan plan_sweep(const SweepSettings& settings) {
     }
 
     for (double aspect_ratio : settings.aspect_ratios) {
-        for (int replica = 0; replica < settings.replicas; ++replica) {
+        for (int replica = settings.first_replica; replica < settings.replicas; ++replica) {
             SweepCase c;
             c.aspect_ratio = aspect_ratio;
             c.replica = replica;
@@ -487,8 +487,9 @@ SweepPlan plan_sweep(const SweepSettings& settings) {
 
 SweepCase plan_replica(SweepSettings settings, double aspect_ratio, int replica) {
     settings.aspect_ratios = {aspect_ratio};
+    settings.first_replica = replica;
     settings.replicas = replica + 1;
-    return plan_sweep(settings).cases.back();
+    return plan_sweep(settings).cases.front();
 }
 
 std::vector<std::string> physics_differences(const Config& a, const Config& b) {

@@ -107,6 +107,7 @@ struct SweepSettings {
     std::vector<double> aspect_ratios{paper_aspect_ratios.begin(), paper_aspect_ratios.end()};
     std::string aspect_ratios_origin = "the default list";
     int replicas = 1;
+    int first_replica = 0;                      // cases of replicas first_replica..replicas-1
     std::optional<std::int64_t> base_seed;      // none = run.seed of the base config
     std::vector<Given<std::string>> overrides;  // for every case, in order
 };
