@@ -23,7 +23,7 @@ import math
 import pathlib
 import sys
 
-from sweep_cases import cases_by_aspect_ratio, value_at
+from sweep_cases import cases_by_aspect_ratio, pooled_std, value_at
 
 SCALARS = [  # file, dotted key (a tuple where a part holds a dot), label, decimals
     ("analysis.json", "packing.packing_density", "density", 4),
@@ -57,18 +57,6 @@ def read_values(documents, cases, file_name, key):
     return values
 
 
-def pooled_std(groups):
-    """Pooled sample standard deviation of the groups with two or more values; nan if none."""
-    squares, degrees = 0.0, 0
-    for values in groups:
-        if len(values) < 2:
-            continue
-        mean = sum(values) / len(values)
-        squares += sum((v - mean) ** 2 for v in values)
-        degrees += len(values) - 1
-    return math.sqrt(squares / degrees) if degrees > 0 else float("nan")
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("a_dirs", type=pathlib.Path, nargs="+", metavar="A_DIR")
@@ -93,7 +81,7 @@ def main():
             a = read_values(documents, set_a[x], file_name, key)
             b = read_values(documents, set_b[x], file_name, key)
             mean_a, mean_b = sum(a) / len(a), sum(b) / len(b)
-            sigma = pooled_std([a, b])
+            sigma, _ = pooled_std([a, b])
             se = sigma * math.sqrt(1.0 / len(a) + 1.0 / len(b))
             z = (mean_b - mean_a) / se if se > 0 else float("nan")
             f = f"10.{decimals}f"
