@@ -278,6 +278,32 @@ TEST(SweepResume, CaseStatesFromTheFiles) {
     EXPECT_EQ(failed.detail, "NaN");
 }
 
+TEST(SweepResume, RecordedCoreSecondsFromTheSummary) {
+    const fs::path d = fresh_directory("core_seconds");
+    const cylpack::Config planned = small_config();
+    write_text(d / "summary.json", R"({"settle_reason": "settled", "steps": 10, "wall_time": 12.5,
+        "threads": 2, "wall_time_covers_every_session": true})");
+    EXPECT_DOUBLE_EQ(inspect_case(d, planned).core_seconds, 25.0);
+    // A resumed run whose earlier sessions' time was lost gives no rate.
+    write_text(d / "summary.json", R"({"settle_reason": "settled", "steps": 10, "wall_time": 12.5,
+        "threads": 2, "wall_time_covers_every_session": false})");
+    EXPECT_EQ(inspect_case(d, planned).core_seconds, 0.0);
+}
+
+// The ETA by hand: seconds per unit of cost times the cost left, over the jobs.
+TEST(SweepResume, EtaPrefersThisRunsFreshCasesThenAnyThenEarlierOnes) {
+    EtaCase fresh_here{2.0, false, true, true, 10.0, 0.0};    // 5 s per unit of cost
+    EtaCase resumed_here{1.0, false, true, false, 1.0, 0.0};  // 1 s per unit
+    EtaCase earlier{2.0, false, false, false, 0.0, 8.0};      // 8 core-s: 2 s per unit at 2 threads
+    EtaCase left{4.0, true, false, false, 0.0, 0.0};
+    EXPECT_DOUBLE_EQ(estimate_seconds_left({fresh_here, resumed_here, earlier, left}, 2, 1),
+                     5.0 * 4.0 / 2.0);
+    EXPECT_DOUBLE_EQ(estimate_seconds_left({resumed_here, earlier, left}, 2, 1), 1.0 * 4.0 / 2.0);
+    EXPECT_DOUBLE_EQ(estimate_seconds_left({earlier, left}, 2, 2), 8.0 / 2.0 / 2.0 * 4.0 / 2.0);
+    EXPECT_TRUE(std::isnan(estimate_seconds_left({left}, 1, 1)));
+    EXPECT_EQ(estimate_seconds_left({earlier}, 1, 1), 0.0);
+}
+
 TEST(SweepResume, AnotherConfigIsReported) {
     const fs::path d = fresh_directory("mismatch");
     cylpack::Config there = small_config();
@@ -475,6 +501,8 @@ TEST(SweepCommand, TinySweepRunsResumesAndReports) {
     ASSERT_EQ(third.status, 0) << third.out << third.err;
     EXPECT_NE(third.out.find("ar1.0 resuming"), std::string::npos) << third.out;
     EXPECT_NE(third.out.find("ar0.5 analysing"), std::string::npos) << third.out;
+    // Before either ends, the ETA comes from the wall time ar0.5's summary.json recorded.
+    EXPECT_EQ(third.out.find("ETA unknown"), std::string::npos) << third.out;
     EXPECT_EQ(fs::last_write_time(out / "ar0.5" / "summary.json"), summary_time);
     EXPECT_TRUE(fs::exists(out / "ar1.0" / "analysis.json"));
     const std::string child_log = read_text(out / "ar1.0" / "sweep_child.log");

@@ -121,10 +121,12 @@ std::string progress_line(const Simulation& s, double wall_seconds, std::int64_t
     const double remaining_steps =
         std::max(0.0, (s.settings().max_time - p.time) / s.settings().time_step);
     const double eta = steps_per_second > 0.0 ? remaining_steps / steps_per_second : 0.0;
-    return format("t = %.4f s  step %lld  %.0f steps/s  KE/(N m g d_p) = %.3e  contacts %zu + "
-                  "%zu wall  max overlap %.3e m  ETA (to max_time) %.0f s",
-                  p.time, static_cast<long long>(p.step), steps_per_second,
-                  p.relative_kinetic_energy, p.pair_contacts, p.wall_contacts, p.max_overlap, eta);
+    // wall: this session's elapsed seconds, so that a log gives simulated against wall time.
+    return format(
+        "t = %.4f s  step %lld  wall %.1f s  %.0f steps/s  KE/(N m g d_p) = %.3e  "
+        "contacts %zu + %zu wall  max overlap %.3e m  ETA (to max_time) %.0f s",
+        p.time, static_cast<long long>(p.step), wall_seconds, steps_per_second,
+        p.relative_kinetic_energy, p.pair_contacts, p.wall_contacts, p.max_overlap, eta);
 }
 
 io::ParticleFrameView frame_view(const Simulation& s) {

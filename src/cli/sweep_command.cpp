@@ -483,25 +483,22 @@ class Sweep {
                   << duration_text(eta()) << std::endl;
     }
 
-    // Seconds per unit of cost (N / dt) from the cases this session ran from scratch (or any it
-    // finished, if none), times the cost left, over the concurrent jobs.
+    // From the cases this invocation finished, or before any has, the wall times the done
+    // cases' summary.json recorded (sweep::estimate_seconds_left).
     double eta() const {
-        double seconds = 0.0, cost = 0.0;
-        for (int pass = 0; pass < 2 && cost == 0.0; ++pass)
-            for (const auto& r : cases_)
-                if (r.finished && r.inspection.state == CaseState::done &&
-                    (pass == 1 || r.initial == CaseState::fresh)) {
-                    seconds += r.wall_seconds;
-                    cost += r.plan->cost;
-                }
-        if (cost == 0.0) {
-            return left() + running() == 0 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+        std::vector<sweep::EtaCase> list;
+        for (const auto& r : cases_) {
+            sweep::EtaCase c;
+            c.cost = r.plan->cost;
+            c.left =
+                r.inspection.state != CaseState::done && r.inspection.state != CaseState::failed;
+            c.finished_here = r.finished && r.inspection.state == CaseState::done;
+            c.fresh_here = r.initial == CaseState::fresh;
+            c.wall_seconds = r.wall_seconds;
+            c.core_seconds = r.inspection.core_seconds;
+            list.push_back(c);
         }
-        double remaining = 0.0;
-        for (const auto& r : cases_)
-            if (r.inspection.state != CaseState::done && r.inspection.state != CaseState::failed)
-                remaining += r.plan->cost;
-        return seconds / cost * remaining / split_.jobs;
+        return sweep::estimate_seconds_left(list, split_.jobs, split_.threads);
     }
 
     std::vector<double> ratios() const {

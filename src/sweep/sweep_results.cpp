@@ -127,6 +127,11 @@ CaseInspection inspect_case(const std::filesystem::path& directory, const Config
     const auto summary = read_json(directory / "summary.json");
     if (summary && complete_summary(*summary)) {
         result.settle_reason = (*summary)["settle_reason"].get<std::string>();
+        const auto& wall = (*summary)["wall_time"];
+        const auto& threads = (*summary)["threads"];
+        if (wall.is_number() && threads.is_number_integer() &&
+            summary->value("wall_time_covers_every_session", false))
+            result.core_seconds = wall.get<double>() * threads.get<double>();
         if (result.settle_reason == "error") {
             result.state = CaseState::failed;
             result.detail = summary->value("error", std::string("the run stopped on an error"));
@@ -140,6 +145,30 @@ CaseInspection inspect_case(const std::filesystem::path& directory, const Config
     result.state = std::filesystem::exists(directory / io::checkpoint_file_name) ? CaseState::resume
                                                                                  : CaseState::fresh;
     return result;
+}
+
+double estimate_seconds_left(const std::vector<EtaCase>& cases, int jobs, int threads) {
+    double cost_left = 0.0;
+    for (const auto& c : cases)
+        if (c.left) cost_left += c.cost;
+    if (cost_left == 0.0) return 0.0;
+    const auto rate = [&](auto counts, auto seconds) {
+        double s = 0.0, cost = 0.0;
+        for (const auto& c : cases)
+            if (counts(c)) {
+                s += seconds(c);
+                cost += c.cost;
+            }
+        return cost > 0.0 ? s / cost : 0.0;
+    };
+    const auto wall = [](const EtaCase& c) { return c.wall_seconds; };
+    double per_cost = rate([](const EtaCase& c) { return c.finished_here && c.fresh_here; }, wall);
+    if (per_cost == 0.0) per_cost = rate([](const EtaCase& c) { return c.finished_here; }, wall);
+    if (per_cost == 0.0)
+        per_cost = rate([](const EtaCase& c) { return !c.finished_here && c.core_seconds > 0.0; },
+                        [&](const EtaCase& c) { return c.core_seconds / std::max(1, threads); });
+    if (per_cost == 0.0) return std::numeric_limits<double>::quiet_NaN();
+    return per_cost * cost_left / std::max(1, jobs);
 }
 
 std::vector<std::pair<std::string, double>> flatten_scalars(const nlohmann::ordered_json& json,

@@ -28,7 +28,27 @@ struct CaseInspection {
     std::string detail;         // the error of a failed case
     // Non-empty when the directory holds a run of another config: "key: there vs planned".
     std::vector<std::string> config_differences;
+    // From a complete summary.json: the pour's wall time over all its sessions times its
+    // threads (0 when summary.json lacks them or its wall time misses a session).
+    double core_seconds = 0.0;
 };
+
+// What the sweep's ETA knows of one case.
+struct EtaCase {
+    double cost = 0.0;           // N / time step: the relative work (SweepCase::cost)
+    bool left = false;           // still to run (not done, not failed)
+    bool finished_here = false;  // finished in this invocation, in wall_seconds
+    bool fresh_here = false;     // ... and started from nothing in it (no checkpoint)
+    double wall_seconds = 0.0;
+    double core_seconds = 0.0;  // from an earlier invocation's summary.json (CaseInspection)
+};
+
+// Seconds to the end of a sweep of `jobs` concurrent cases of `threads` threads each: the cost
+// left times the seconds per unit of cost of, in this order of preference, the cases this
+// invocation ran from nothing, any it finished (resumed ones included), or the cases done
+// before it (their core-seconds over `threads`: an estimate that assumes the threads scale
+// perfectly), over the jobs. 0 with nothing left; NaN when no case gives a rate.
+double estimate_seconds_left(const std::vector<EtaCase>& cases, int jobs, int threads);
 
 // Replicas of one L/D found in a sweep directory beyond the planned ones: the indices k >=
 // planned_replicas, ascending, of the subdirectories named case_name(aspect_ratio, k) (e.g. an
