@@ -3,6 +3,7 @@
 
     python3 bench/liggghts/compare.py [--count 1000] [--time 1.5] [--threads 1] [--out DIR]
                                       [--cylpack build/cylpack] [--only cylpack,spheres,ms2,ms4]
+    python3 bench/liggghts/compare.py --progress [--out DIR]
 
 Runs, on this machine and core count:
   cylpack   cylpack pour, L/D = 1 cylinders (exact shape)
@@ -11,6 +12,9 @@ Runs, on this machine and core count:
             (2 and 4 layers along the axis; see glued_cylinder)
 and prints wall time, particle-steps per second and a packing density measured the same way for
 all (centre counting in the slab 2 d_p .. H_top - 2 d_p), each also as a ratio to cylpack.
+--progress runs nothing: it reads the logs in DIR, finished or not (a run stopped early, one
+still running), and prints each run's wall seconds at the same simulated times, with the ratio
+to cylpack's: the comparison for a run longer than the time there is to finish it.
 Every input is written into DIR (default bench/liggghts/out) and kept. See README.md for the
 conversions (restitution vs damping ratio, rolling friction, time step, insertion).
 """
@@ -147,9 +151,11 @@ def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_r
         ]
     lines += [
         "compute ke all ke",
-        "thermo_style custom step atoms c_ke",
-        "thermo %d" % max(1, steps // 20),
-        "thermo_modify lost ignore norm no",
+        # cpu: the run's elapsed wall seconds, so that a long run shows its progress (and a
+        # run stopped early still gives its rate).
+        "thermo_style custom step atoms c_ke cpu",
+        "thermo %d" % max(1, steps // 100),
+        "thermo_modify lost ignore norm no flush yes",
         "run 1",
         "dump final all custom %d final_*.dump id x y z radius" % steps,
         "run %d upto" % steps,
@@ -185,6 +191,90 @@ def read_dump_z(path):
     return zs
 
 
+def liggghts_progress(log_path, dt):
+    """[(simulated s, wall s)] from the thermo lines (step ... cpu) of a LIGGGHTS log, the runs
+    chained (each run's cpu column restarts at 0)."""
+    points, offset, last, columns = [], 0.0, 0.0, None
+    with open(log_path) as f:
+        for line in f:
+            words = line.split()
+            if words[:1] == ["Step"]:
+                columns = words
+                offset += last
+                last = 0.0
+                continue
+            if columns is None:
+                continue
+            if len(words) != len(columns) or not words[0].isdigit():
+                columns = None if words[:1] == ["Loop"] else columns
+                continue
+            last = float(words[columns.index("CPU")])
+            points.append((int(words[0]) * dt, offset + last))
+    return points
+
+
+def cylpack_progress(log_path):
+    """[(simulated s, wall s)] from cylpack's progress lines ("t = T s  step N  [wall W s]  R
+    steps/s ..."; without the wall field, as before session 14, W = N / R)."""
+    points = []
+    with open(log_path) as f:
+        for line in f:
+            words = line.split()
+            if words[:2] != ["t", "="] or "steps/s" not in words:
+                continue
+            t = float(words[2])
+            if "wall" in words[:6]:
+                wall = float(words[words.index("wall") + 1])
+            else:
+                rate = float(words[words.index("steps/s") - 1])
+                wall = int(words[words.index("step") + 1]) / rate if rate > 0 else math.nan
+            points.append((t, wall))
+    return points
+
+
+def wall_at(points, t):
+    """Wall seconds at simulated time t, linear between the logged points; NaN past the end."""
+    previous = (0.0, 0.0)
+    for point in points:
+        if point[0] >= t:
+            (t0, w0), (t1, w1) = previous, point
+            return w0 + (w1 - w0) * (t - t0) / (t1 - t0) if t1 > t0 else w1
+        previous = point
+    return math.nan
+
+
+def print_progress(out):
+    runs = []
+    log = os.path.join(out, "cylpack", "log.txt")
+    if os.path.exists(log):
+        runs.append(("cylpack", cylpack_progress(log)))
+    for key in ("spheres", "ms2", "ms4"):
+        log, script = (os.path.join(out, key, name) for name in ("log.liggghts", "in.pour"))
+        if os.path.exists(log) and os.path.exists(script):
+            dt = next(float(l.split()[1]) for l in open(script) if l.startswith("timestep "))
+            runs.append((key, liggghts_progress(log, dt)))
+    runs = [(key, points) for key, points in runs if points]
+    if not runs:
+        print("no progress in", out)
+        return 1
+    print("wall seconds to each simulated time (ratio to cylpack's in brackets)")
+    print("%8s " % "t, s" + " ".join("%20s" % key for key, _ in runs))
+    end = max(points[-1][0] for _, points in runs)
+    base = dict(runs).get("cylpack")
+    for k in range(1, 31):
+        t = end * k / 30.0
+        row = []
+        for key, points in runs:
+            w = wall_at(points, t)
+            ratio = wall_at(base, t) if base and key != "cylpack" else math.nan
+            row.append("%10.1f %9s" % (w, "(%.2f)" % (w / ratio) if ratio == ratio and
+                                       w == w else ""))
+        print("%8.3f " % t + " ".join("%20s" % r for r in row))
+    for key, points in runs:
+        print("%s: last logged t = %.4f s at %.1f s wall" % (key, points[-1][0], points[-1][1]))
+    return 0
+
+
 def run_timed(command, cwd, log):
     start = time.monotonic()
     with open(log, "w") as out:
@@ -204,7 +294,11 @@ def main():
     parser.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "out"))
     parser.add_argument("--cylpack", default="build/cylpack")
     parser.add_argument("--only", default="cylpack,spheres,ms2,ms4")
+    parser.add_argument("--progress", action="store_true",
+                        help="run nothing: wall time against simulated time from the logs in --out")
     args = parser.parse_args()
+    if args.progress:
+        return print_progress(args.out)
     wanted = args.only.split(",")
 
     # The paper's bed (0.2 x 0.2 m for 10,000) at the same areal number density.
