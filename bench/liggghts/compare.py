@@ -259,7 +259,8 @@ def print_progress(out):
         return 1
     print("wall seconds to each simulated time (ratio to cylpack's in brackets)")
     print("%8s " % "t, s" + " ".join("%20s" % key for key, _ in runs))
-    end = max(points[-1][0] for _, points in runs)
+    # Up to where every run has got (the last lines say how far each went).
+    end = min(points[-1][0] for _, points in runs)
     base = dict(runs).get("cylpack")
     for k in range(1, 31):
         t = end * k / 30.0
