@@ -251,7 +251,8 @@ def print_progress(out):
     for key in ("spheres", "ms2", "ms4"):
         log, script = (os.path.join(out, key, name) for name in ("log.liggghts", "in.pour"))
         if os.path.exists(log) and os.path.exists(script):
-            dt = next(float(l.split()[1]) for l in open(script) if l.startswith("timestep "))
+            with open(script) as f:
+                dt = next(float(l.split()[1]) for l in f if l.startswith("timestep "))
             runs.append((key, liggghts_progress(log, dt)))
     runs = [(key, points) for key, points in runs if points]
     if not runs:
@@ -267,9 +268,9 @@ def print_progress(out):
         row = []
         for key, points in runs:
             w = wall_at(points, t)
-            ratio = wall_at(base, t) if base and key != "cylpack" else math.nan
-            row.append("%10.1f %9s" % (w, "(%.2f)" % (w / ratio) if ratio == ratio and
-                                       w == w else ""))
+            base_wall = wall_at(base, t) if base and key != "cylpack" else math.nan
+            known = not (math.isnan(w) or math.isnan(base_wall))
+            row.append("%10.1f %9s" % (w, "(%.2f)" % (w / base_wall) if known else ""))
         print("%8.3f " % t + " ".join("%20s" % r for r in row))
     for key, points in runs:
         print("%s: last logged t = %.4f s at %.1f s wall" % (key, points[-1][0], points[-1][1]))
