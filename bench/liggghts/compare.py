@@ -3,6 +3,7 @@
 
     python3 bench/liggghts/compare.py [--count 1000] [--time 1.5] [--threads 1] [--out DIR]
                                       [--cylpack build/cylpack] [--only cylpack,spheres,ms2,ms4]
+                                      [--skin 0.002]
     python3 bench/liggghts/compare.py --progress [--out DIR]
 
 Runs, on this machine and core count:
@@ -95,8 +96,9 @@ def union_volume(spheres, samples=400000, seed=1):
 
 
 def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_radius,
-                   density, seed):
-    """A LIGGGHTS script for the pour: periodic x/y, frictional floor of the same material."""
+                   density, seed, skin=0.2 * DP):
+    """A LIGGGHTS script for the pour: periodic x/y, frictional floor of the same material;
+    `skin` is the neighbour-list skin (m), LIGGGHTS' own performance knob."""
     dt = 0.2 * rayleigh_time(sphere_radius)
     steps = int(round(sim_time / dt))
     lines = [
@@ -109,7 +111,7 @@ def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_r
         "units si",
         "region domain block 0 %.9g 0 %.9g 0 %.9g units box" % (width, width, height + DP),
         "create_box 1 domain",
-        "neighbor %.9g bin" % (0.2 * DP),
+        "neighbor %.9g bin" % skin,
         "neigh_modify delay 0",
         "fix m1 all property/global youngsModulus peratomtype %.9g" % YOUNG,
         "fix m2 all property/global poissonsRatio peratomtype %.9g" % POISSON,
@@ -296,9 +298,14 @@ def main():
     parser.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "out"))
     parser.add_argument("--cylpack", default="build/cylpack")
     parser.add_argument("--only", default="cylpack,spheres,ms2,ms4")
+    parser.add_argument("--skin", type=float, default=0.2 * DP,
+                        help="LIGGGHTS' neighbour skin, m (default 0.2 d_p = 2 mm); cylpack's "
+                             "own is set in its config")
     parser.add_argument("--progress", action="store_true",
                         help="run nothing: wall time against simulated time from the logs in --out")
     args = parser.parse_args()
+    if not args.skin > 0.0:
+        parser.error("--skin must be a positive length in metres, got %g" % args.skin)
     if args.progress:
         return print_progress(args.out)
     wanted = args.only.split(",")
@@ -363,7 +370,7 @@ def main():
             sphere_radius, per_body = spheres[0][3], len(spheres)
         text, dt, steps = liggghts_input("spheres" if not layers else "multisphere", args.count,
                                          width, height, args.time, template, sphere_radius,
-                                         density, next_prime(10007 + args.seed))
+                                         density, next_prime(10007 + args.seed), args.skin)
         with open(os.path.join(d, "in.pour"), "w") as f:
             f.write(text)
         env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
@@ -386,8 +393,9 @@ def main():
                         centre_density(zs, width, per_body, volume),
                         centre_density(zs, width, per_body, solid)))
 
-    print("N = %d, simulated %.3g s, box %.4g x %.4g m, fill height %.3g m, %d thread(s)"
-          % (args.count, args.time, width, width, height, args.threads))
+    print("N = %d, simulated %.3g s, box %.4g x %.4g m, fill height %.3g m, %d thread(s), "
+          "LIGGGHTS skin %.3g mm" % (args.count, args.time, width, width, height, args.threads,
+                                     1e3 * args.skin))
     print("%-34s %10s %10s %14s %9s %9s   %s" % (
         "run", "wall s", "steps", "particle-st/s", "envelope", "solid",
         "ratios to cylpack (wall, p-s/s, envelope density)"))

@@ -81,5 +81,21 @@ class Progress(unittest.TestCase):
         self.assertIn("ms4: last logged t = 1.0000 s at 300.0 s wall", text)
 
 
+class Skin(unittest.TestCase):
+    def test_the_skin_reaches_the_script(self):
+        # The default is 0.2 d_p = 2 mm, what every run before session 15 used.
+        for skin, expected in ((None, "neighbor 0.002 bin"), (0.001, "neighbor 0.001 bin")):
+            extra = {} if skin is None else {"skin": skin}
+            text, _, _ = compare.liggghts_input("spheres", 10, 0.05, 0.3, 0.01, None, 0.005,
+                                                2500.0, 10007, **extra)
+            self.assertIn(expected, text.splitlines())
+
+    def test_a_skin_that_is_not_positive_is_refused(self):
+        run = subprocess.run([sys.executable, str(SCRIPT), "--skin", "0", "--progress"],
+                             capture_output=True, text=True)
+        self.assertEqual(run.returncode, 2)
+        self.assertIn("--skin must be a positive length", run.stderr)
+
+
 if __name__ == "__main__":
     unittest.main()
