@@ -3,7 +3,8 @@
 
     python3 bench/liggghts/compare.py [--count 1000] [--time 1.5] [--threads 1] [--out DIR]
                                       [--cylpack build/cylpack] [--only cylpack,spheres,ms2,ms4]
-                                      [--skin 0.002]
+                                      [--skin 0.002] [--restart-every SECONDS]
+    python3 bench/liggghts/compare.py --resume --only ms4 [the first run's options]
     python3 bench/liggghts/compare.py --progress [--out DIR]
 
 Runs, on this machine and core count:
@@ -16,6 +17,9 @@ all (centre counting in the slab 2 d_p .. H_top - 2 d_p), each also as a ratio t
 --progress runs nothing: it reads the logs in DIR, finished or not (a run stopped early, one
 still running), and prints each run's wall seconds at the same simulated times, with the ratio
 to cylpack's: the comparison for a run longer than the time there is to finish it.
+--restart-every makes LIGGGHTS save its state every so many simulated seconds; --resume, given
+the first run's options, continues each run named in --only from there, and counts the wall time
+of the runs before up to the restart (the work after it, lost when it stopped, is not counted).
 Every input is written into DIR (default bench/liggghts/out) and kept. See README.md for the
 conversions (restitution vs damping ratio, rolling friction, time step, insertion).
 """
@@ -96,9 +100,10 @@ def union_volume(spheres, samples=400000, seed=1):
 
 
 def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_radius,
-                   density, seed, skin=0.2 * DP):
+                   density, seed, skin=0.2 * DP, restart_every=0.0):
     """A LIGGGHTS script for the pour: periodic x/y, frictional floor of the same material;
-    `skin` is the neighbour-list skin (m), LIGGGHTS' own performance knob."""
+    `skin` is the neighbour-list skin (m), LIGGGHTS' own performance knob; every `restart_every`
+    simulated seconds (0: never) the state goes to restart_a.bin and restart_b.bin in turn."""
     dt = 0.2 * rayleigh_time(sphere_radius)
     steps = int(round(sim_time / dt))
     lines = [
@@ -159,10 +164,43 @@ def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_r
         "thermo %d" % max(1, steps // 100),
         "thermo_modify lost ignore norm no flush yes",
         "run 1",
+    ]
+    if restart_every > 0.0:
+        lines.append("restart %d %s %s" % (max(1, int(round(restart_every / dt))),
+                                           *RESTART_FILES))
+    lines += [
         "dump final all custom %d final_*.dump id x y z radius" % steps,
         "run %d upto" % steps,
     ]
     return "\n".join(lines) + "\n", dt, steps
+
+
+RESTART_FILES = ("restart_a.bin", "restart_b.bin")
+# What only the first run needs: the box (read_restart makes it) and the insertion.
+FIRST_RUN_ONLY = ("region domain ", "region fill ", "fix pts ", "fix pdd ", "fix ins ")
+
+
+def resume_script(script, restart_file):
+    """The pour's script (in.pour) continued from a restart file: read_restart in place of the
+    box, no insertion; the material, contact model, integration (fix multisphere, whose bodies
+    the restart file holds under the same fix ID), output and `run N upto` as before. LIGGGHTS'
+    restart files keep the atoms and the fixes' state but not the settings, so those are given
+    again."""
+    lines = []
+    for line in script.splitlines():
+        if line.startswith("create_box "):
+            lines.append("read_restart %s" % restart_file)
+        elif line != "run 1" and not line.startswith(FIRST_RUN_ONLY):
+            lines.append(line)
+    return "\n".join(lines) + "\n"
+
+
+def latest_restart(directory):
+    """The restart files in `directory`, newest first (the newer may be cut short if the run
+    was killed while writing it; the older is the fallback)."""
+    found = [os.path.join(directory, f) for f in RESTART_FILES
+             if os.path.exists(os.path.join(directory, f))]
+    return sorted(found, key=os.path.getmtime, reverse=True)
 
 
 def centre_density(points, width, per_body, body_volume):
@@ -215,6 +253,34 @@ def liggghts_progress(log_path, dt):
     return points
 
 
+def liggghts_logs(directory):
+    """A run's LIGGGHTS logs in order: the first run's, then each resumed one's."""
+    logs = [os.path.join(directory, "log.liggghts")]
+    k = 1
+    while os.path.exists(os.path.join(directory, "log.resume%d.liggghts" % k)):
+        logs.append(os.path.join(directory, "log.resume%d.liggghts" % k))
+        k += 1
+    return [log for log in logs if os.path.exists(log)]
+
+
+def chained_progress(logs, dt):
+    """[(simulated s, wall s)] over a run and its resumptions: each resumed log starts at the
+    restart file's step, its wall counted from the earlier logs' wall at that step (their points
+    past it dropped: work redone)."""
+    points = []
+    for log in logs:
+        segment = liggghts_progress(log, dt)
+        if not segment:
+            continue
+        if points:
+            t0 = segment[0][0]
+            w0 = wall_reached(points, t0)
+            points = [p for p in points if p[0] < t0] + [(t, w0 + w) for t, w in segment]
+        else:
+            points = segment
+    return points
+
+
 def cylpack_progress(log_path):
     """[(simulated s, wall s)] from cylpack's progress lines ("t = T s  step N  [wall W s]  R
     steps/s ..."; without the wall field, as before session 14, W = N / R)."""
@@ -245,17 +311,27 @@ def wall_at(points, t):
     return math.nan
 
 
+def wall_reached(points, t):
+    """wall_at, and past the last logged point (a run killed after writing a restart file but
+    before its next thermo line) the last interval's rate carried on to t."""
+    w = wall_at(points, t)
+    if math.isnan(w) and points and t > points[-1][0]:
+        (t0, w0), (t1, w1) = (points[-2] if len(points) > 1 else (0.0, 0.0)), points[-1]
+        w = w1 + ((w1 - w0) / (t1 - t0) if t1 > t0 else 0.0) * (t - t1)
+    return w
+
+
 def print_progress(out):
     runs = []
     log = os.path.join(out, "cylpack", "log.txt")
     if os.path.exists(log):
         runs.append(("cylpack", cylpack_progress(log)))
     for key in ("spheres", "ms2", "ms4"):
-        log, script = (os.path.join(out, key, name) for name in ("log.liggghts", "in.pour"))
-        if os.path.exists(log) and os.path.exists(script):
+        logs, script = liggghts_logs(os.path.join(out, key)), os.path.join(out, key, "in.pour")
+        if logs and os.path.exists(script):
             with open(script) as f:
                 dt = next(float(l.split()[1]) for l in f if l.startswith("timestep "))
-            runs.append((key, liggghts_progress(log, dt)))
+            runs.append((key, chained_progress(logs, dt)))
     runs = [(key, points) for key, points in runs if points]
     if not runs:
         print("no progress in", out)
@@ -277,6 +353,57 @@ def print_progress(out):
     for key, points in runs:
         print("%s: last logged t = %.4f s at %.1f s wall" % (key, points[-1][0], points[-1][1]))
     return 0
+
+
+def run_liggghts(directory, script, log, threads, stdout="stdout.txt"):
+    """Runs LIGGGHTS on `script` in `directory` (MPI when threads > 1); (status, wall s)."""
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    cmd = ["liggghts", "-in", script, "-log", log]
+    if threads > 1 and shutil.which("mpirun"):
+        cmd = ["mpirun", "--allow-run-as-root", "-np", str(threads)] + cmd
+    start = time.monotonic()
+    with open(os.path.join(directory, stdout), "w") as out:
+        status = subprocess.call(cmd, cwd=directory, stdout=out, stderr=subprocess.STDOUT,
+                                 env=env)
+    return status, time.monotonic() - start
+
+
+def resume_run(directory, script, expected, dt, threads):
+    """Continues the run in `directory` from its newest restart file (the older one if that
+    fails); (status, wall s), the wall counting the earlier runs up to the restart, or None
+    when there is nothing to resume."""
+    if not os.path.exists(script):
+        print("%s: no such file: nothing to resume (run without --resume first)" % script)
+        return None
+    with open(script) as f:
+        if f.read() != expected:
+            print("%s was written with other options: give --resume the --count, --time, "
+                  "--height, --seed, --skin and --restart-every of the first run" % script)
+            return None
+    restarts = latest_restart(directory)
+    if not restarts:
+        print("%s: no restart file (%s): was the first run given --restart-every?"
+              % (directory, " or ".join(RESTART_FILES)))
+        return None
+    earlier = liggghts_logs(directory)
+    before = chained_progress(earlier, dt)
+    k = len(earlier)
+    for restart in restarts:
+        name = "in.resume%d" % k
+        with open(os.path.join(directory, name), "w") as f:
+            f.write(resume_script(expected, os.path.basename(restart)))
+        log = "log.resume%d.liggghts" % k
+        status, wall = run_liggghts(directory, name, log, threads, "stdout.resume%d.txt" % k)
+        segment = liggghts_progress(os.path.join(directory, log), dt)
+        if status == 0 and segment:
+            # The earlier runs' wall up to the restarted step; their work past it is lost.
+            prior = wall_reached(before, segment[0][0])
+            print("%s: resumed from %s at t = %.4g s (%.1f s wall before it)"
+                  % (directory, os.path.basename(restart), segment[0][0], prior))
+            return status, prior + wall
+        print("%s: resuming from %s failed (see %s)" % (directory, restart, log))
+        k += 1
+    return 1, math.nan
 
 
 def run_timed(command, cwd, log):
@@ -301,11 +428,23 @@ def main():
     parser.add_argument("--skin", type=float, default=0.2 * DP,
                         help="LIGGGHTS' neighbour skin, m (default 0.2 d_p = 2 mm); cylpack's "
                              "own is set in its config")
+    parser.add_argument("--restart-every", type=float, default=0.0, metavar="SECONDS",
+                        help="LIGGGHTS writes a restart file every SECONDS simulated (two files "
+                             "in turn; 0: none), for --resume")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue the LIGGGHTS runs in --out from their restart files "
+                             "(the options of the first run)")
     parser.add_argument("--progress", action="store_true",
                         help="run nothing: wall time against simulated time from the logs in --out")
     args = parser.parse_args()
     if not args.skin > 0.0:
         parser.error("--skin must be a positive length in metres, got %g" % args.skin)
+    if args.restart_every < 0.0:
+        parser.error("--restart-every must be 0 (none) or a positive time, got %g"
+                     % args.restart_every)
+    if args.resume and "cylpack" in args.only.split(","):
+        parser.error("--resume continues LIGGGHTS runs; leave cylpack out of --only (its own "
+                     "pour resumes from its checkpoint)")
     if args.progress:
         return print_progress(args.out)
     wanted = args.only.split(",")
@@ -355,32 +494,35 @@ def main():
             runs.append((key, "LIGGGHTS multisphere, %d layers" % layers, layers, None, None))
     for key, label, layers, sphere_radius, per_body in runs:
         d = os.path.join(args.out, key)
-        shutil.rmtree(d, ignore_errors=True)
-        os.makedirs(d)
+        if not args.resume:
+            shutil.rmtree(d, ignore_errors=True)
+            os.makedirs(d)
         template, density, solid = None, DENSITY, volume
         if layers:
             spheres = glued_cylinder(layers)
             template = os.path.join(d, "cylinder_%d.txt" % layers)
-            with open(template, "w") as f:
-                for x, y, z, r in spheres:
-                    f.write("%.9g %.9g %.9g %.9g\n" % (x, y, z, r))
+            if not args.resume:
+                with open(template, "w") as f:
+                    for x, y, z, r in spheres:
+                        f.write("%.9g %.9g %.9g %.9g\n" % (x, y, z, r))
             # Same mass as the cylinder: LIGGGHTS takes the clump's (Monte Carlo) union volume.
             solid = union_volume(spheres)  # a clump fills its union, not the cylinder
             density = DENSITY * volume / solid
             sphere_radius, per_body = spheres[0][3], len(spheres)
         text, dt, steps = liggghts_input("spheres" if not layers else "multisphere", args.count,
                                          width, height, args.time, template, sphere_radius,
-                                         density, next_prime(10007 + args.seed), args.skin)
-        with open(os.path.join(d, "in.pour"), "w") as f:
-            f.write(text)
-        env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
-        cmd = ["liggghts", "-in", "in.pour", "-log", "log.liggghts"]
-        if args.threads > 1 and shutil.which("mpirun"):
-            cmd = ["mpirun", "--allow-run-as-root", "-np", str(args.threads)] + cmd
-        start = time.monotonic()
-        status = subprocess.call(cmd, cwd=d, stdout=open(os.path.join(d, "stdout.txt"), "w"),
-                                 stderr=subprocess.STDOUT, env=env)
-        wall = time.monotonic() - start
+                                         density, next_prime(10007 + args.seed), args.skin,
+                                         args.restart_every)
+        script = os.path.join(d, "in.pour")
+        if args.resume:
+            ran = resume_run(d, script, text, dt, args.threads)
+            if ran is None:
+                continue
+            status, wall = ran
+        else:
+            with open(script, "w") as f:
+                f.write(text)
+            status, wall = run_liggghts(d, "in.pour", "log.liggghts", args.threads)
         dumps = sorted(f for f in os.listdir(d) if f.startswith("final_"))
         if status != 0 or not dumps:
             print(label, "failed, see", os.path.join(d, "stdout.txt"))

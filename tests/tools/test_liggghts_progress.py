@@ -3,6 +3,7 @@ run's CPU column restarts at 0), cylpack's progress lines with and without their
 the wall seconds at a simulated time interpolated by hand."""
 import importlib.util
 import math
+import os
 import pathlib
 import subprocess
 import sys
@@ -95,6 +96,85 @@ class Skin(unittest.TestCase):
                              capture_output=True, text=True)
         self.assertEqual(run.returncode, 2)
         self.assertIn("--skin must be a positive length", run.stderr)
+
+
+class Resume(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        with tempfile.TemporaryDirectory() as tmp:
+            template = pathlib.Path(tmp) / "cylinder_4.txt"
+            template.write_text("".join("%g %g %g %g\n" % s for s in compare.glued_cylinder(4)))
+            cls.SCRIPT = compare.liggghts_input("multisphere", 10, 0.05, 0.3, 0.01, str(template),
+                                                0.00125, 4929.0, 10007, restart_every=0.002)[0]
+
+    def test_the_first_run_writes_restart_files_in_turn(self):
+        lines = self.SCRIPT.splitlines()
+        # dt = 0.2 Rayleigh time of a 1.25 mm sphere = 2.163e-5 s; 0.002 s is 92 steps.
+        self.assertIn("restart 92 restart_a.bin restart_b.bin", lines)
+        self.assertLess(lines.index("run 1"), lines.index("restart 92 restart_a.bin restart_b.bin"))
+        without = compare.liggghts_input("spheres", 10, 0.05, 0.3, 0.01, None, 0.005, 2500.0,
+                                         10007)[0]
+        self.assertFalse(any(l.startswith("restart ") for l in without.splitlines()))
+
+    def test_the_resumed_script_reads_the_restart_and_inserts_nothing(self):
+        resumed = compare.resume_script(self.SCRIPT, "restart_b.bin").splitlines()
+        first = self.SCRIPT.splitlines()
+        # In the place of the box (region domain + create_box), before any setting.
+        box = next(i for i, l in enumerate(first) if l.startswith("region domain"))
+        self.assertEqual(resumed[box], "read_restart restart_b.bin")
+        for gone in ("region domain", "region fill", "fix pts", "fix pdd", "fix ins",
+                     "create_box"):
+            self.assertFalse(any(l.startswith(gone) for l in resumed), gone)
+        self.assertNotIn("run 1", resumed)
+        # Everything else as it was, in order: settings, the multisphere fix, output, the run.
+        kept = [l for l in first if not l.startswith(("region ", "create_box", "fix pts",
+                                                      "fix pdd", "fix ins")) and l != "run 1"]
+        self.assertEqual([l for l in resumed if not l.startswith("read_restart")], kept)
+        self.assertIn("fix ms all multisphere", resumed)
+        self.assertEqual(resumed[-1], "run %d upto" % round(0.01 / 2.16349581e-05))
+
+    def test_newest_restart_first(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            d = pathlib.Path(tmp)
+            self.assertEqual(compare.latest_restart(tmp), [])
+            for name, mtime in (("restart_a.bin", 2000), ("restart_b.bin", 1000)):
+                (d / name).write_bytes(b"x")
+                os.utime(d / name, (mtime, mtime))
+            self.assertEqual([pathlib.Path(p).name for p in compare.latest_restart(tmp)],
+                             ["restart_a.bin", "restart_b.bin"])
+
+    def test_a_resumed_log_continues_from_the_restart_step(self):
+        # First run: steps 0..400, wall 10 s per 100 steps; killed after step 400. Its restart
+        # file was written at step 200 (wall 20 s); the resumed run goes from 200 to 600 at 5 s
+        # per 100 steps. Steps 200..400 of the first run were redone: not counted.
+        first = "Step Atoms ke CPU\n" + "".join(f"{100 * k} 10 0.1 {10.0 * k}\n"
+                                                 for k in range(5))
+        resumed = "Step Atoms ke CPU\n" + "".join(f"{200 + 100 * k} 10 0.1 {5.0 * k}\n"
+                                                   for k in range(5))
+        with tempfile.TemporaryDirectory() as tmp:
+            d = pathlib.Path(tmp)
+            (d / "log.liggghts").write_text(first)
+            (d / "log.resume1.liggghts").write_text(resumed)
+            logs = compare.liggghts_logs(tmp)
+            self.assertEqual([pathlib.Path(p).name for p in logs],
+                             ["log.liggghts", "log.resume1.liggghts"])
+            points = compare.chained_progress(logs, 0.001)
+        self.assertEqual(points, [(0.0, 0.0), (0.1, 10.0), (0.2, 20.0), (0.3, 25.0),
+                                  (0.4, 30.0), (0.5, 35.0), (0.6, 40.0)])
+
+    def test_a_restart_after_the_last_logged_line(self):
+        # Killed after the restart at step 450 but before the thermo line at 500: the wall at
+        # 450 is the last interval's rate (10 s per 100 steps) carried on, 45 s.
+        first = "Step Atoms ke CPU\n" + "".join(f"{100 * k} 10 0.1 {10.0 * k}\n"
+                                                 for k in range(5))
+        resumed = "Step Atoms ke CPU\n450 10 0.1 0\n550 10 0.1 5\n"
+        with tempfile.TemporaryDirectory() as tmp:
+            d = pathlib.Path(tmp)
+            (d / "log.liggghts").write_text(first)
+            (d / "log.resume1.liggghts").write_text(resumed)
+            points = compare.chained_progress(compare.liggghts_logs(tmp), 0.001)
+        self.assertEqual(points[-2:], [(0.45, 45.0), (0.55, 50.0)])
+        self.assertEqual(points[:-2], [(0.0, 0.0), (0.1, 10.0), (0.2, 20.0), (0.3, 30.0), (0.4, 40.0)])
 
 
 if __name__ == "__main__":
