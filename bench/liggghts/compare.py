@@ -525,7 +525,7 @@ def main():
             status, wall = run_liggghts(d, "in.pour", "log.liggghts", args.threads)
         dumps = sorted(f for f in os.listdir(d) if f.startswith("final_"))
         if status != 0 or not dumps:
-            print(label, "failed, see", os.path.join(d, "stdout.txt"))
+            print(label, "failed, see", os.path.join(d, "stdout*.txt"))
             continue
         zs = read_dump_z(os.path.join(d, dumps[-1]))
         # Envelope: each body counted as the cylinder it stands for (V_p); solid: its own volume
