@@ -3,7 +3,7 @@
 
     python3 bench/liggghts/compare.py [--count 1000] [--time 1.5] [--threads 1] [--out DIR]
                                       [--cylpack build/cylpack] [--only cylpack,spheres,ms2,ms4]
-                                      [--skin 0.002] [--restart-every SECONDS]
+                                      [--skin METRES] [--restart-every SECONDS]
     python3 bench/liggghts/compare.py --resume --only ms4 [the first run's options]
     python3 bench/liggghts/compare.py --progress [--out DIR]
 
@@ -173,6 +173,14 @@ def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_r
         "run %d upto" % steps,
     ]
     return "\n".join(lines) + "\n", dt, steps
+
+
+def default_skin(sphere_radius):
+    """LIGGGHTS' neighbour skin when --skin is not given: 0.4 sphere diameters, at most 0.2 d_p
+    (2 mm). The 52-sphere clump (r = 1.25 mm) gets 1 mm, 14 % faster than 2 mm at N = 1,000
+    (session 15, README.md); the spheres and the 8-sphere clump keep the 2 mm of every run
+    before, not tuned."""
+    return min(0.2 * DP, 0.8 * sphere_radius)
 
 
 RESTART_FILES = ("restart_a.bin", "restart_b.bin")
@@ -425,9 +433,10 @@ def main():
     parser.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "out"))
     parser.add_argument("--cylpack", default="build/cylpack")
     parser.add_argument("--only", default="cylpack,spheres,ms2,ms4")
-    parser.add_argument("--skin", type=float, default=0.2 * DP,
-                        help="LIGGGHTS' neighbour skin, m (default 0.2 d_p = 2 mm); cylpack's "
-                             "own is set in its config")
+    parser.add_argument("--skin", type=float, default=None,
+                        help="LIGGGHTS' neighbour skin, m (default 0.4 sphere diameters, at most "
+                             "0.2 d_p = 2 mm: 1 mm for ms4, 2 mm for the others); cylpack's own "
+                             "is set in its config")
     parser.add_argument("--restart-every", type=float, default=0.0, metavar="SECONDS",
                         help="LIGGGHTS writes a restart file every SECONDS simulated (two files "
                              "in turn; 0: none), for --resume")
@@ -437,7 +446,7 @@ def main():
     parser.add_argument("--progress", action="store_true",
                         help="run nothing: wall time against simulated time from the logs in --out")
     args = parser.parse_args()
-    if not args.skin > 0.0:
+    if args.skin is not None and not args.skin > 0.0:
         parser.error("--skin must be a positive length in metres, got %g" % args.skin)
     if args.restart_every < 0.0:
         parser.error("--restart-every must be 0 (none) or a positive time, got %g"
@@ -511,7 +520,8 @@ def main():
             sphere_radius, per_body = spheres[0][3], len(spheres)
         text, dt, steps = liggghts_input("spheres" if not layers else "multisphere", args.count,
                                          width, height, args.time, template, sphere_radius,
-                                         density, next_prime(10007 + args.seed), args.skin,
+                                         density, next_prime(10007 + args.seed),
+                                         args.skin or default_skin(sphere_radius),
                                          args.restart_every)
         script = os.path.join(d, "in.pour")
         if args.resume:
@@ -536,8 +546,9 @@ def main():
                         centre_density(zs, width, per_body, solid)))
 
     print("N = %d, simulated %.3g s, box %.4g x %.4g m, fill height %.3g m, %d thread(s), "
-          "LIGGGHTS skin %.3g mm" % (args.count, args.time, width, width, height, args.threads,
-                                     1e3 * args.skin))
+          "LIGGGHTS skin %s" % (args.count, args.time, width, width, height, args.threads,
+                                "%.3g mm" % (1e3 * args.skin) if args.skin else
+                                "by sphere size (see in.pour)"))
     print("%-34s %10s %10s %14s %9s %9s   %s" % (
         "run", "wall s", "steps", "particle-st/s", "envelope", "solid",
         "ratios to cylpack (wall, p-s/s, envelope density)"))

@@ -91,6 +91,16 @@ class Skin(unittest.TestCase):
                                                 2500.0, 10007, **extra)
             self.assertIn(expected, text.splitlines())
 
+    def test_the_default_skin_follows_the_sphere_size(self):
+        # 0.4 sphere diameters, at most 2 mm: the 52-sphere clump's r = 1.25 mm spheres get 1 mm
+        # (tuned in session 15); the 8-sphere clump (r = 2.5 mm) and the spheres keep 2 mm.
+        radii = {"ms4": compare.glued_cylinder(4)[0][3], "ms2": compare.glued_cylinder(2)[0][3],
+                 "spheres": 0.5 * compare.DP * 1.5 ** (1.0 / 3.0)}
+        self.assertAlmostEqual(radii["ms4"], 0.00125, places=12)
+        self.assertAlmostEqual(compare.default_skin(radii["ms4"]), 0.001, places=12)
+        self.assertAlmostEqual(compare.default_skin(radii["ms2"]), 0.002, places=12)
+        self.assertAlmostEqual(compare.default_skin(radii["spheres"]), 0.002, places=12)
+
     def test_a_skin_that_is_not_positive_is_refused(self):
         run = subprocess.run([sys.executable, str(SCRIPT), "--skin", "0", "--progress"],
                              capture_output=True, text=True)
