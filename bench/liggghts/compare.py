@@ -365,15 +365,11 @@ def print_progress(out):
 
 def run_liggghts(directory, script, log, threads, stdout="stdout.txt"):
     """Runs LIGGGHTS on `script` in `directory` (MPI when threads > 1); (status, wall s)."""
-    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     cmd = ["liggghts", "-in", script, "-log", log]
     if threads > 1 and shutil.which("mpirun"):
         cmd = ["mpirun", "--allow-run-as-root", "-np", str(threads)] + cmd
-    start = time.monotonic()
-    with open(os.path.join(directory, stdout), "w") as out:
-        status = subprocess.call(cmd, cwd=directory, stdout=out, stderr=subprocess.STDOUT,
-                                 env=env)
-    return status, time.monotonic() - start
+    return run_timed(cmd, directory, os.path.join(directory, stdout),
+                     dict(os.environ, OMP_NUM_THREADS=str(threads)))
 
 
 def resume_run(directory, script, expected, dt, threads):
@@ -414,10 +410,11 @@ def resume_run(directory, script, expected, dt, threads):
     return 1, math.nan
 
 
-def run_timed(command, cwd, log):
+def run_timed(command, cwd, log, env=None):
+    """Runs `command` in `cwd`, its output into `log`; (status, wall s)."""
     start = time.monotonic()
     with open(log, "w") as out:
-        status = subprocess.call(command, cwd=cwd, stdout=out, stderr=subprocess.STDOUT)
+        status = subprocess.call(command, cwd=cwd, stdout=out, stderr=subprocess.STDOUT, env=env)
     return status, time.monotonic() - start
 
 

@@ -84,7 +84,7 @@ class Progress(unittest.TestCase):
 
 class Skin(unittest.TestCase):
     def test_the_skin_reaches_the_script(self):
-        # The default is 0.2 d_p = 2 mm, what every run before session 15 used.
+        # liggghts_input's own default is 0.2 d_p = 2 mm, what every run before session 15 used.
         for skin, expected in ((None, "neighbor 0.002 bin"), (0.001, "neighbor 0.001 bin")):
             extra = {} if skin is None else {"skin": skin}
             text, _, _ = compare.liggghts_input("spheres", 10, 0.05, 0.3, 0.01, None, 0.005,
@@ -116,6 +116,10 @@ class Resume(unittest.TestCase):
             template.write_text("".join("%g %g %g %g\n" % s for s in compare.glued_cylinder(4)))
             cls.SCRIPT = compare.liggghts_input("multisphere", 10, 0.05, 0.3, 0.01, str(template),
                                                 0.00125, 4929.0, 10007, restart_every=0.002)[0]
+
+    # A first run's log: steps 0..400, wall 10 s per 100 steps, killed after step 400.
+    FIRST_RUN_LOG = "Step Atoms ke CPU\n" + "".join(f"{100 * k} 10 0.1 {10.0 * k}\n"
+                                                     for k in range(5))
 
     def test_the_first_run_writes_restart_files_in_turn(self):
         lines = self.SCRIPT.splitlines()
@@ -157,8 +161,7 @@ class Resume(unittest.TestCase):
         # First run: steps 0..400, wall 10 s per 100 steps; killed after step 400. Its restart
         # file was written at step 200 (wall 20 s); the resumed run goes from 200 to 600 at 5 s
         # per 100 steps. Steps 200..400 of the first run were redone: not counted.
-        first = "Step Atoms ke CPU\n" + "".join(f"{100 * k} 10 0.1 {10.0 * k}\n"
-                                                 for k in range(5))
+        first = self.FIRST_RUN_LOG
         resumed = "Step Atoms ke CPU\n" + "".join(f"{200 + 100 * k} 10 0.1 {5.0 * k}\n"
                                                    for k in range(5))
         with tempfile.TemporaryDirectory() as tmp:
@@ -175,8 +178,7 @@ class Resume(unittest.TestCase):
     def test_a_restart_after_the_last_logged_line(self):
         # Killed after the restart at step 450 but before the thermo line at 500: the wall at
         # 450 is the last interval's rate (10 s per 100 steps) carried on, 45 s.
-        first = "Step Atoms ke CPU\n" + "".join(f"{100 * k} 10 0.1 {10.0 * k}\n"
-                                                 for k in range(5))
+        first = self.FIRST_RUN_LOG
         resumed = "Step Atoms ke CPU\n450 10 0.1 0\n550 10 0.1 5\n"
         with tempfile.TemporaryDirectory() as tmp:
             d = pathlib.Path(tmp)
