@@ -3,13 +3,13 @@
 
     python3 bench/liggghts/compare.py [--count 1000] [--time 1.5] [--threads 1] [--out DIR]
                                       [--cylpack build/cylpack] [--only cylpack,spheres,ms2,ms4]
-                                      [--skin METRES] [--restart-every SECONDS]
+                                      [--skin METRES] [--split xy|auto] [--restart-every SECONDS]
     python3 bench/liggghts/compare.py --resume --only ms4 [the first run's options]
     python3 bench/liggghts/compare.py --progress [--out DIR]
 
 Runs, on this machine and core count:
   cylpack   cylpack pour, L/D = 1 cylinders (exact shape)
-  spheres   LIGGGHTS, spheres of the same volume (d = d_p), the control
+  spheres   LIGGGHTS, spheres of the same volume (d = 1.145 d_p), the control
   ms2, ms4  LIGGGHTS `fix multisphere`, the cylinder as glued spheres at two resolutions
             (2 and 4 layers along the axis; see glued_cylinder)
 and prints wall time, particle-steps per second and a packing density measured the same way for
@@ -100,10 +100,16 @@ def union_volume(spheres, samples=400000, seed=1):
 
 
 def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_radius,
-                   density, seed, skin=0.2 * DP, restart_every=0.0):
+                   density, seed, skin=0.2 * DP, restart_every=0.0, split="auto"):
     """A LIGGGHTS script for the pour: periodic x/y, frictional floor of the same material;
     `skin` is the neighbour-list skin (m), LIGGGHTS' own performance knob; every `restart_every`
-    simulated seconds (0: never) the state goes to restart_a.bin and restart_b.bin in turn."""
+    simulated seconds (0: never) the state goes to restart_a.bin and restart_b.bin in turn.
+    `split` is how MPI processes share the box: "xy" cuts it only across x and y (`processors
+    * * 1`), so each process holds a column of the bed from the floor up; "auto" leaves it to
+    LIGGGHTS, which cuts the tall, narrow box across z, so that once the particles have fallen
+    into the lower half one process does all the work (what every run before session 16 did)."""
+    if split not in SPLITS:
+        raise ValueError("split must be one of %s, got %r" % (", ".join(SPLITS), split))
     dt = 0.2 * rayleigh_time(sphere_radius)
     steps = int(round(sim_time / dt))
     lines = [
@@ -114,6 +120,7 @@ def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_r
         "newton off",
         "communicate single vel yes",
         "units si",
+    ] + (["processors * * 1"] if split == "xy" else []) + [
         "region domain block 0 %.9g 0 %.9g 0 %.9g units box" % (width, width, height + DP),
         "create_box 1 domain",
         "neighbor %.9g bin" % skin,
@@ -184,6 +191,7 @@ def default_skin(sphere_radius):
 
 
 RESTART_FILES = ("restart_a.bin", "restart_b.bin")
+SPLITS = ("xy", "auto")
 # What only the first run needs: the box (read_restart makes it) and the insertion.
 FIRST_RUN_ONLY = ("region domain ", "region fill ", "fix pts ", "fix pdd ", "fix ins ")
 
@@ -434,6 +442,11 @@ def main():
                         help="LIGGGHTS' neighbour skin, m (default 0.4 sphere diameters, at most "
                              "0.2 d_p = 2 mm: 1 mm for ms4, 2 mm for the others); cylpack's own "
                              "is set in its config")
+    parser.add_argument("--split", choices=SPLITS, default="xy",
+                        help="how LIGGGHTS' MPI processes share the box: xy (default): columns "
+                             "from the floor up (processors * * 1); auto: LIGGGHTS' own choice, "
+                             "which cuts across z and leaves one process idle once the bed has "
+                             "formed (every run before session 16)")
     parser.add_argument("--restart-every", type=float, default=0.0, metavar="SECONDS",
                         help="LIGGGHTS writes a restart file every SECONDS simulated (two files "
                              "in turn; 0: none), for --resume")
@@ -519,7 +532,7 @@ def main():
                                          width, height, args.time, template, sphere_radius,
                                          density, next_prime(10007 + args.seed),
                                          args.skin or default_skin(sphere_radius),
-                                         args.restart_every)
+                                         args.restart_every, args.split)
         script = os.path.join(d, "in.pour")
         if args.resume:
             ran = resume_run(d, script, text, dt, args.threads)
@@ -543,9 +556,10 @@ def main():
                         centre_density(zs, width, per_body, solid)))
 
     print("N = %d, simulated %.3g s, box %.4g x %.4g m, fill height %.3g m, %d thread(s), "
-          "LIGGGHTS skin %s" % (args.count, args.time, width, width, height, args.threads,
-                                "%.3g mm" % (1e3 * args.skin) if args.skin else
-                                "by sphere size (see in.pour)"))
+          "LIGGGHTS skin %s, split %s" % (args.count, args.time, width, width, height,
+                                          args.threads, "%.3g mm" % (1e3 * args.skin)
+                                          if args.skin else "by sphere size (see in.pour)",
+                                          args.split))
     print("%-34s %10s %10s %14s %9s %9s   %s" % (
         "run", "wall s", "steps", "particle-st/s", "envelope", "solid",
         "ratios to cylpack (wall, p-s/s, envelope density)"))

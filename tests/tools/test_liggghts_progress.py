@@ -108,6 +108,36 @@ class Skin(unittest.TestCase):
         self.assertIn("--skin must be a positive length", run.stderr)
 
 
+class Split(unittest.TestCase):
+    """LIGGGHTS' own decomposition of the 0.2 x 0.2 x 2 m box on 2 processes is 1 by 1 by 2 (its
+    log says so): the lower process holds the whole bed once the particles have fallen. "xy"
+    asks for columns instead; the processors command must come before the box is made."""
+
+    def script(self, **extra):
+        return compare.liggghts_input("spheres", 10, 0.05, 0.3, 0.01, None, 0.005, 2500.0, 10007,
+                                      **extra)[0].splitlines()
+
+    def test_xy_cuts_columns_before_the_box_is_made(self):
+        lines = self.script(split="xy")
+        self.assertEqual(lines.count("processors * * 1"), 1)
+        self.assertLess(lines.index("processors * * 1"), lines.index("create_box 1 domain"))
+        resumed = compare.resume_script("\n".join(lines), "restart_a.bin").splitlines()
+        self.assertLess(resumed.index("processors * * 1"), resumed.index("read_restart restart_a.bin"))
+
+    def test_auto_leaves_it_to_liggghts(self):
+        # liggghts_input's own default, what every run before session 16 used.
+        for lines in (self.script(), self.script(split="auto")):
+            self.assertFalse(any(l.startswith("processors") for l in lines))
+
+    def test_an_unknown_split_is_refused(self):
+        with self.assertRaises(ValueError):
+            self.script(split="z")
+        run = subprocess.run([sys.executable, str(SCRIPT), "--split", "z", "--progress"],
+                             capture_output=True, text=True)
+        self.assertEqual(run.returncode, 2)
+        self.assertIn("--split", run.stderr)
+
+
 class Resume(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
