@@ -191,6 +191,7 @@ def default_skin(sphere_radius):
 
 
 RESTART_FILES = ("restart_a.bin", "restart_b.bin")
+FORCED_RESTART_PREFIX = "restart_forced_liggghts_"   # LIGGGHTS' own, on SIGTERM
 SPLITS = ("xy", "auto")
 # What only the first run needs: the box (read_restart makes it) and the insertion.
 FIRST_RUN_ONLY = ("region domain ", "region fill ", "fix pts ", "fix pdd ", "fix ins ")
@@ -213,9 +214,13 @@ def resume_script(script, restart_file):
 
 def latest_restart(directory):
     """The restart files in `directory`, newest first (the newer may be cut short if the run
-    was killed while writing it; the older is the fallback)."""
+    was killed while writing it; the older is the fallback): the two written in turn, and any
+    that LIGGGHTS wrote when it was stopped with SIGTERM (restart_forced_liggghts_<step>.data,
+    at the step it stopped, so that a resume from it loses nothing)."""
     found = [os.path.join(directory, f) for f in RESTART_FILES
              if os.path.exists(os.path.join(directory, f))]
+    found += [os.path.join(directory, f) for f in os.listdir(directory)
+              if f.startswith(FORCED_RESTART_PREFIX) and f.endswith(".data")]
     return sorted(found, key=os.path.getmtime, reverse=True)
 
 

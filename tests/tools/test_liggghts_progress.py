@@ -187,6 +187,21 @@ class Resume(unittest.TestCase):
             self.assertEqual([pathlib.Path(p).name for p in compare.latest_restart(tmp)],
                              ["restart_a.bin", "restart_b.bin"])
 
+    def test_a_restart_forced_by_sigterm_is_taken_by_its_age(self):
+        # LIGGGHTS writes restart_forced_liggghts_<step>.data when stopped with SIGTERM (seen
+        # in session 16: "WARNING: Forced restart written"); a later run's files may be newer.
+        with tempfile.TemporaryDirectory() as tmp:
+            d = pathlib.Path(tmp)
+            for name, mtime in (("restart_a.bin", 2000), ("restart_b.bin", 1000),
+                                ("restart_forced_liggghts_27834.data", 3000),
+                                ("restart_forced_liggghts_100.data", 500),
+                                ("restart_forced_liggghts_100.txt", 4000)):
+                (d / name).write_bytes(b"x")
+                os.utime(d / name, (mtime, mtime))
+            self.assertEqual([pathlib.Path(p).name for p in compare.latest_restart(tmp)],
+                             ["restart_forced_liggghts_27834.data", "restart_a.bin",
+                              "restart_b.bin", "restart_forced_liggghts_100.data"])
+
     def test_a_resumed_log_continues_from_the_restart_step(self):
         # First run: steps 0..400, wall 10 s per 100 steps; killed after step 400. Its restart
         # file was written at step 200 (wall 20 s); the resumed run goes from 200 to 600 at 5 s
