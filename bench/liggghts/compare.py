@@ -395,7 +395,7 @@ def resume_run(directory, script, expected, dt, threads):
     with open(script) as f:
         if f.read() != expected:
             print("%s was written with other options: give --resume the --count, --time, "
-                  "--height, --seed, --skin and --restart-every of the first run" % script)
+                  "--height, --seed, --skin, --split and --restart-every of the first run" % script)
             return None
     restarts = latest_restart(directory)
     if not restarts:
