@@ -122,7 +122,8 @@ class Split(unittest.TestCase):
         self.assertEqual(lines.count("processors * * 1"), 1)
         self.assertLess(lines.index("processors * * 1"), lines.index("create_box 1 domain"))
         resumed = compare.resume_script("\n".join(lines), "restart_a.bin").splitlines()
-        self.assertLess(resumed.index("processors * * 1"), resumed.index("read_restart restart_a.bin"))
+        self.assertLess(resumed.index("processors * * 1"),
+                        resumed.index("read_restart restart_a.bin"))
 
     def test_auto_leaves_it_to_liggghts(self):
         # liggghts_input's own default, what every run before session 16 used.
