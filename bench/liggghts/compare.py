@@ -217,10 +217,8 @@ def latest_restart(directory):
     was killed while writing it; the older is the fallback): the two written in turn, and any
     that LIGGGHTS wrote when it was stopped with SIGTERM (restart_forced_liggghts_<step>.data,
     at the step it stopped, so that a resume from it loses nothing)."""
-    found = [os.path.join(directory, f) for f in RESTART_FILES
-             if os.path.exists(os.path.join(directory, f))]
-    found += [os.path.join(directory, f) for f in os.listdir(directory)
-              if f.startswith(FORCED_RESTART_PREFIX) and f.endswith(".data")]
+    found = [os.path.join(directory, f) for f in os.listdir(directory)
+             if f in RESTART_FILES or (f.startswith(FORCED_RESTART_PREFIX) and f.endswith(".data"))]
     return sorted(found, key=os.path.getmtime, reverse=True)
 
 
