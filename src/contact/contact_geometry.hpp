@@ -69,6 +69,10 @@ struct ContactGeometry {
     Vec3 normal;           // unit, from i towards j
     Vec3 point;            // world, m
     Scenario scenario = Scenario::none;
+    // The normal force is the Hertz force of `overlap` times this: the derivative of the contact
+    // depth with respect to a translation along the normal (contact/smoothed_contact.hpp; 1 for
+    // a point-like contact).
+    double force_factor = 1.0;
 };
 
 }  // namespace cylpack

@@ -59,11 +59,12 @@ inline constexpr double hint_margin_fraction = 1e-9;
 //
 // collide_with_axes is the same with each pose given as its centre and unit axis, the
 // normalized(axis(pose)) that collide computes (a caller that meets each particle in many pairs
-// computes it once per particle: the same bits).
+// computes it once per particle: the same bits). With with_point false it leaves the point
+// unset: the contact law takes its point from smoothed_contact.hpp.
 CYLPACK_HD ContactGeometry collide_with_axes(const Cylinder& cylinder_i, Vec3 centre_i,
                                              Vec3 unit_axis_i, const Cylinder& cylinder_j,
                                              Vec3 centre_j, Vec3 unit_axis_j,
-                                             SeparationHint& hint) {
+                                             SeparationHint& hint, bool with_point = true) {
     using namespace detail;
     const Vec3 offset = centre_j - centre_i;
     const double reach = bounding_radius(cylinder_i) + bounding_radius(cylinder_j);
@@ -178,6 +179,7 @@ CYLPACK_HD ContactGeometry collide_with_axes(const Cylinder& cylinder_i, Vec3 ce
                     feature_i == Feature::band && feature_j == Feature::band &&
                         norm(cross(axis_i, axis_j)) <= feature_angle_tolerance);
     result.scenario = reported_scenario(pair, n, feature_i, feature_j, overlap);
+    if (!with_point) return result;
     switch (exact) {
         case Scenario::face_face: {
             // Lens of the two face disks, at mid-depth between the faces.

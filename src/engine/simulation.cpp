@@ -10,6 +10,7 @@
 #include <random>
 
 #include "contact/cylinder_cylinder.hpp"
+#include "contact/smoothed_contact.hpp"
 #include "model/local_damping.hpp"
 #include "io/config.hpp"
 
@@ -135,6 +136,7 @@ SimulationSettings simulation_settings(const Config& config, const TimeStepChoic
     settings.damping_onset = config.settling.damping_onset;
     settings.max_relative_overlap = config.run.overlap_limit;
     settings.equivalent_diameter = config.particles.equivalent_diameter;
+    settings.flat_smoothing = config.material.flat_smoothing;
     return settings;
 }
 
@@ -365,6 +367,7 @@ void Simulation::compute_forces() {
     touching_.resize(candidates.size());
     merge_offset_.assign(static_cast<std::size_t>(block_count) + 1, 0);
     const bool use_hints = settings_.separation_cache;
+    const double smoothing = settings_.flat_smoothing;
     std::int64_t cached_separations = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) \
     reduction(+ : cached_separations)
@@ -378,9 +381,14 @@ void Simulation::compute_forces() {
             const Vec3 x_j = x_i + box.minimum_image(position_[pair.j] - x_i);
             SeparationHint& hint = candidate_hint_[k];
             const SeparationHint before = hint;
-            const ContactGeometry geometry = collide_with_axes(
-                Cylinder{radius_[pair.i], length_[pair.i]}, x_i, unit_axis_[pair.i],
-                Cylinder{radius_[pair.j], length_[pair.j]}, x_j, unit_axis_[pair.j], hint);
+            const Cylinder shape_i{radius_[pair.i], length_[pair.i]};
+            const Cylinder shape_j{radius_[pair.j], length_[pair.j]};
+            const ContactGeometry geometry =
+                smoothing > 0.0
+                    ? smoothed_collide_with_axes(shape_i, x_i, unit_axis_[pair.i], shape_j, x_j,
+                                                 unit_axis_[pair.j], hint, smoothing)
+                    : collide_with_axes(shape_i, x_i, unit_axis_[pair.i], shape_j, x_j,
+                                        unit_axis_[pair.j], hint);
             if (geometry.touching) touching_[packed++] = {pair.i, pair.j, geometry};
             if (!use_hints) hint = SeparationHint{};
             // A nonzero hint left as it was proved the separation (or the bounding spheres were
@@ -445,15 +453,18 @@ void Simulation::compute_forces() {
         c.force = contact_force(c.geometry, body_i, body_j, material, c.history_before, dt);
     }
     const bool floor = settings_.floor;
+    const double wall_smoothing = settings_.flat_smoothing;
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
         // A centre higher above the floor than the bounding radius (with a margin far above the
         // rounding of collide's support extent) cannot touch it: collide would say so.
         const bool near_floor =
             floor && position_[p].z - floor_plane_.point.z <= (1.0 + 1e-9) * bounding_radius_[p];
-        wall_geometry_[p] = near_floor ? collide(Cylinder{radius_[p], length_[p]},
-                                                 Pose{position_[p], orientation_[p]}, floor_plane_)
-                                       : ContactGeometry{};
+        const Cylinder shape{radius_[p], length_[p]};
+        const Pose pose{position_[p], orientation_[p]};
+        wall_geometry_[p] = !near_floor         ? ContactGeometry{}
+                            : wall_smoothing > 0.0 ? smoothed_collide(shape, pose, floor_plane_, wall_smoothing)
+                                                   : collide(shape, pose, floor_plane_);
         if (wall_geometry_[p].touching) {
             const BodyState body{position_[p], velocity_[p], angular_velocity_[p],
                                  inertia_[p].mass, radius_[p]};

@@ -109,6 +109,9 @@ struct SimulationSettings {
     // step (temporal coherence). It only short-cuts a proof of separation, so the results are the
     // same bits with it off; the switch is there for the test that shows it and for benchmarks.
     bool separation_cache = true;
+    // kappa of the contact law's domes and barrels (material.flat_smoothing,
+    // contact/smoothed_contact.hpp); 0 = the contact-section point of collide().
+    double flat_smoothing = 0.0;
 };
 
 // The one material of particles and floor (config material.* and particles.density).

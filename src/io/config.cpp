@@ -34,6 +34,7 @@ constexpr NumericRange aspect_ratio_range{0.05, 20.0, false, false};
 constexpr NumericRange poisson_range{-1.0, 0.5, true, true};
 constexpr NumericRange overlap_limit_range{0.0, 1.0, true, false};
 constexpr NumericRange damping_fraction_range{0.0, 1.0, false, true};
+constexpr NumericRange unit_interval_range{0.0, 1.0, false, false};
 
 using C = Config;
 using P = ParticleConfig;
@@ -73,6 +74,14 @@ const std::array key_table{
                   "", field<&C::material, &M::normal_damping>()},
     KeyDescriptor{"material.tangential_damping", "-", "Tangential damping ratio mu_t (eq. 4)",
                   non_negative, "", field<&C::material, &M::tangential_damping>()},
+    KeyDescriptor{"material.flat_smoothing", "-",
+                  "Energy-consistent contact (docs/contact_point.md): kappa > 0 makes forces and "
+                  "torques derive from one potential, a face acting as a shallow dome within the "
+                  "tilt kappa overlap / (2R) of lying flat and a band as a shallow barrel within "
+                  "kappa overlap / L; 1 is the tested value. 0 = the contact-section point (the "
+                  "default until its packings are measured; not energy-consistent)",
+                  unit_interval_range, "the depth's fixed point is unique up to 1",
+                  field<&C::material, &M::flat_smoothing>()},
 
     KeyDescriptor{"box.width_x", "m", "Box width along x (periodic)", positive, "",
                   field<&C::box, &B::width_x>()},

@@ -1,0 +1,187 @@
+// The engine as a whole against energy conservation with the energy-consistent contact
+// (material.flat_smoothing = 1): undamped, frictionless collisions and pours keep kinetic
+// (translation and rotation with the full inertia) + gravity + Hertz elastic energy to the
+// integrator's O(dt^2); damped beds of every shape family come to rest.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "io/config.hpp"
+#include "model/hertz_mindlin.hpp"
+
+namespace cylpack {
+namespace {
+
+// Elastic energy of the Hertz law (eq. 3) with its force factor: the force is c F(D) = dU/dx with
+// U = (8/15) E* sqrt(R*) D^(5/2) of the contact depth D, so U is that of D whatever c is.
+double total_energy(const Simulation& s) {
+    const double e_star = effective_youngs_modulus(s.settings().material);
+    const auto hertz = [&](double r, double d) { return (8.0 / 15.0) * e_star * std::sqrt(r) * d * d * std::sqrt(d); };
+    double energy = 0.0;
+    for (std::size_t p = 0; p < s.size(); ++p) {
+        energy += 0.5 * s.inertias()[p].mass * dot(s.velocities()[p], s.velocities()[p]) +
+                  0.5 * dot(s.angular_velocities()[p], s.angular_momenta()[p]) -
+                  s.inertias()[p].mass * dot(s.settings().gravity, s.positions()[p]);
+        if (s.wall_geometries()[p].touching) energy += hertz(s.radii()[p], s.wall_geometries()[p].overlap);
+    }
+    for (const PairContact& c : s.pair_contacts())
+        energy += hertz(effective_radius(s.radii()[c.i], s.radii()[c.j]), c.geometry.overlap);
+    return energy;
+}
+
+Material conservative_material() { return {1e7, 0.3, 2500, 0.0, 0.0, 0.0, 0.0}; }
+
+// Free collisions of two L/D = 1 cylinders at 2 m/s, random orientations, spins and offsets: the
+// energy after the contact against before, for the automatic step of a 2 m pour and half of it.
+// Velocity Verlet's error is O(dt^2) for a C^1 potential, so the mean error falls ~4-fold (it
+// stays where a potential has kinks).
+double mean_collision_error(double time_step, int collisions) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const auto unit = [&] {
+        Vec3 v;
+        do v = {u(rng), u(rng), u(rng)};
+        while (norm(v) > 1.0 || norm(v) < 0.1);
+        return normalized(v);
+    };
+    const Cylinder shape{0.005, 0.01};
+    double sum = 0.0;
+    int done = 0;
+    for (int k = 0; k < collisions; ++k) {
+        SimulationSettings settings;
+        settings.material = conservative_material();
+        settings.gravity = {};
+        settings.floor = false;
+        settings.box.high = {1, 1, 1};
+        settings.time_step = time_step;
+        settings.local_damping = 0.0;
+        settings.kinetic_energy_threshold = 0.0;
+        settings.max_time = 1e9;
+        settings.flat_smoothing = 1.0;
+        Simulation s(settings);
+        const double reach = 2.0 * bounding_radius(shape);
+        const Vec3 direction = unit();
+        const Vec3 lateral = reject(unit(), direction) * (0.5 * reach * std::fabs(u(rng)));
+        const Quat qi = normalized(Quat{u(rng), u(rng), u(rng), u(rng)});
+        const Quat qj = normalized(Quat{u(rng), u(rng), u(rng), u(rng)});
+        const Vec3 wi = 30.0 * u(rng) * unit(), wj = 30.0 * u(rng) * unit();
+        const Vec3 centre{0.5, 0.5, 0.5};
+        s.add_particle(shape, {centre - 0.6 * reach * direction, qi}, 1.0 * direction, wi);
+        s.add_particle(shape, {centre + 0.6 * reach * direction + lateral, qj}, -1.0 * direction, wj);
+        s.compute_forces();
+        const double before = total_energy(s);
+        bool touched = false;
+        for (int step = 0; step < 20000; ++step) {
+            s.step();
+            if (!s.pair_contacts().empty()) touched = true;
+            else if (touched) break;
+        }
+        if (!touched) continue;
+        sum += std::fabs(total_energy(s) - before) / before;
+        ++done;
+    }
+    EXPECT_GT(done, collisions / 2);
+    return sum / done;
+}
+
+TEST(EnergyConservation, SingleCollisionsErrIsSecondOrderInTheStep) {
+    const double coarse = mean_collision_error(8.65e-5, 120);
+    const double fine = mean_collision_error(4.325e-5, 120);
+    EXPECT_LT(coarse, 5e-3);  // measured 2.2e-3
+    EXPECT_GT(coarse / fine, 3.0) << coarse << " " << fine;  // measured 4.8
+}
+
+Config pour_config(double aspect_ratio, int seed, double time_step) {
+    Config config;
+    config.particles.count = 150;
+    config.particles.aspect_ratio = aspect_ratio;
+    config.box.width_x = config.box.width_y = 0.05;
+    config.box.height = 0.25;
+    config.material.normal_damping = config.material.tangential_damping = 0.0;
+    config.material.sliding_friction = config.material.rolling_friction = 0.0;
+    config.material.flat_smoothing = 1.0;
+    config.settling.local_damping = 0.0;
+    config.run.seed = seed;
+    config.run.threads = 1;
+    config.run.time_step = time_step;
+    return config;
+}
+
+// The drift of the total energy over a pour, in % of the starting potential energy above the
+// floor (the measure): 150 cylinders falling 0.25 m into a 50 mm box, undamped and
+// frictionless, for 0.35 s (~100 collision times of the Hertz contact, ~1e4 contact-steps).
+double pour_drift(double aspect_ratio, int seed, double time_step) {
+    Config config = pour_config(aspect_ratio, seed, 0.0);
+    const double automatic = choose_time_step(config).time_step;
+    config.run.time_step = time_step > 0.0 ? time_step : automatic;
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.kinetic_energy_threshold = 0.0;
+    Simulation s(settings);
+    s.insert_particles(config);
+    s.compute_forces();
+    double potential = 0.0;
+    for (std::size_t p = 0; p < s.size(); ++p)
+        potential += s.inertias()[p].mass * 9.81 * s.positions()[p].z;
+    const double start = total_energy(s);
+    std::int64_t contact_steps = 0;
+    while (s.time() < 0.35) {
+        s.step();
+        contact_steps += static_cast<std::int64_t>(s.pair_contacts().size());
+    }
+    EXPECT_GT(contact_steps, 10000);
+    return 100.0 * (total_energy(s) - start) / potential;
+}
+
+double median_of_three(double a, double b, double c) {
+    return std::max(std::min(a, b), std::min(std::max(a, b), c));
+}
+
+// Before the energy-consistent contact this pour gained 42 % (L/D 1) and 49 % (L/D 0.25) of its
+// potential energy by 0.35 s. What remains is mostly where the depth's minimiser moves from one
+// local minimum of the directional overlap to another (a kink of the potential, crossed with an
+// O(dt) error; docs/contact_point.md): hence bounds on each seed and on the median.
+TEST(EnergyConservation, UndampedPoursKeepTheirEnergy) {
+    for (const double aspect_ratio : {1.0, 0.25}) {
+        std::vector<double> drift;
+        for (const int seed : {21, 22, 23}) drift.push_back(std::fabs(pour_drift(aspect_ratio, seed, 0.0)));
+        for (const double d : drift) EXPECT_LT(d, 1.5) << aspect_ratio;
+        EXPECT_LT(median_of_three(drift[0], drift[1], drift[2]), 0.5) << aspect_ratio;
+    }
+}
+
+// Damped beds of disks, L/D = 1 and rods come to rest by the default criterion, with and without
+// local damping.
+void expect_settles(double aspect_ratio, double local_damping) {
+    Config config;
+    config.particles.count = 40;
+    config.particles.aspect_ratio = aspect_ratio;
+    config.box.width_x = config.box.width_y = aspect_ratio > 2.0 ? 0.07 : 0.045;
+    config.box.height = 0.1;
+    config.material.flat_smoothing = 1.0;
+    config.settling.local_damping = local_damping;
+    config.run.threads = 1;
+    config.run.max_time = 4.0;
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    Simulation s(settings);
+    s.insert_particles(config);
+    const RunSummary summary = s.run();
+    EXPECT_EQ(summary.reason, StopReason::settled) << "L/D " << aspect_ratio << " local damping " << local_damping
+                                 << ": t = " << s.time() << " s, KE/(m g d_p) " << s.relative_kinetic_energy();
+    std::printf("L/D %.2f local damping %.1f: stopped at t = %.3f s\n", aspect_ratio, local_damping, s.time());
+}
+
+TEST(EnergyConsistentRest, DampedBedsOfEveryShapeComeToRest) {
+    for (const double aspect_ratio : {0.25, 1.0, 4.0}) {
+        expect_settles(aspect_ratio, 0.3);
+        expect_settles(aspect_ratio, 0.0);
+    }
+}
+
+}  // namespace
+}  // namespace cylpack
