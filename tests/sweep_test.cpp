@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -478,6 +479,11 @@ TEST(SweepCommand, TinySweepRunsResumesAndReports) {
               "fig08_rdf.png", "fig09_theta_z.png", "fig10_chi.png", "fig12_stacks_vs_ld.png",
               "fig14_force_pdf.png", "index.html"})
             EXPECT_TRUE(fs::exists(out / "report" / figure)) << figure << "\n" << first.out;
+    } else {
+        // Only the figure checks are skipped (GTEST_SKIP would skip the resume checks below).
+        std::cout << "figure checks skipped: /usr/bin/python3 cannot import matplotlib "
+                     "(Debian's python3-matplotlib)"
+                  << std::endl;
     }
 
     // Run again: nothing reruns; the finished cases' files are untouched.
