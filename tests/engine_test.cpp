@@ -619,11 +619,13 @@ TEST(EngineDeterminism, LocalDampingKeepsThreadAndResumeBits) {
     EXPECT_EQ(io::contacts_csv(one), io::contacts_csv(resumed));
 }
 
-// ---- Reproducer for the narrow phase (disabled: src/contact is another engineer's) ----------
-// Pair (1, 13) of the 60-particle pour above at dt = 2e-4 s, steps 4000 and 4001: the poses move
-// by ~2e-7 m and ~5e-5 rad, overlap and normal hardly change, yet the band-edge contact point
-// hops by 6.1 mm (0.6 d_p). Such hops, on ~3 % of the contacts each step, move where the
-// contact force acts and so kick the torques: the energy source that keeps a bed from settling.
+// ---- Narrow phase: the contact point follows a tiny move ------------------------------------
+// Pair (1, 13) of a 60-particle pour (EnginePour below) at dt = 2e-4 s, steps 4000 and 4001: the
+// poses move by ~2e-7 m and ~5e-5 rad and overlap and normal hardly change, so the band-edge
+// contact point must move by less than 1e-4 m (500 x the bodies' move). With the support point
+// as the contact point it hopped here by 6.1 mm (0.6 d_p); such hops, on ~3 % of the contacts
+// each step, moved where the contact force acts and kicked the torques, which kept beds from
+// settling (docs/contact_point.md).
 TEST(EngineNarrowPhase, ContactPointIsContinuousUnderATinyMove) {
     const Cylinder shape{0.005, 0.01};
     const Pose i0{{0.039015479483778696, 0.012552016642365785, 0.032132436356598924},
