@@ -162,7 +162,8 @@ std::vector<std::optional<double>> mean_coordination_within_gaps(
     for (std::size_t g = 0; g < gaps.size(); ++g) {
         if (!held[g]) continue;
         const double gap = gaps[g];
-#pragma omp parallel for schedule(dynamic, 256)
+        // One block of 256 is one thread's work anyway: a team for it would only cost its start.
+#pragma omp parallel for schedule(dynamic, 256) if (candidate_count > 256)
         for (std::ptrdiff_t k = 0; k < candidate_count; ++k) {
             const CandidatePair pair = candidates[k];
             const Vec3 x_i = positions[pair.i];
