@@ -3,12 +3,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <vector>
 
 #include "contact/cylinder_cylinder.hpp"
+#include "support/pair_families.hpp"
+#include "support/support_reference.hpp"
+#include "support/surface_sampling.hpp"
 
 namespace cylpack::analysis {
 namespace {
@@ -207,6 +213,206 @@ TEST(CoordinationWithinGap, MatchesAllPairsBruteForce) {
         }
     }
     EXPECT_GT(*mean[2], *mean[0]);  // the cloud is dense enough for the gaps to matter
+}
+
+// Across a rim the rule admits more than the gap: two equal cylinders with parallel axes whose
+// rims face each other corner to corner, the closest points (R, 0, L/2) of i and (R + s/sqrt2, 0,
+// L/2 + s/sqrt2) of j, are s apart; grown by g/2 (radius) and g/2 (each face), they overlap in x
+// and in z exactly while s / sqrt2 < g, i.e. s < sqrt2 g, not s < g.
+TEST(CoordinationWithinGap, RimToRimCountsUpToSqrtTwoTimesTheGap) {
+    const Cylinder c{0.005, 0.01};
+    const double g = 1e-4, width = 0.1;
+    const Quat up = quat_from_z_to({0, 0, 1});
+    const std::vector<Cylinder> shapes(2, c);
+    const auto mean_at = [&](double s) {
+        const double step = s / std::numbers::sqrt2;
+        const std::vector<Pose> poses = {
+            {{0.03, 0.05, 0.02}, up},
+            {{0.03 + 2.0 * c.radius + step, 0.05, 0.02 + c.length + step}, up}};
+        const auto mean = mean_coordination_within_gaps(shapes, poses, width, width, {0.0, 1.0},
+                                                        std::vector<double>{g});
+        EXPECT_TRUE(mean[0].has_value());
+        return mean[0].value_or(-1.0);
+    };
+    EXPECT_EQ(mean_at(0.99 * g), 1.0);
+    EXPECT_EQ(mean_at(1.2 * g), 1.0);   // surfaces further apart than the gap, still counted
+    EXPECT_EQ(mean_at(1.41 * g), 1.0);  // sqrt 2 = 1.41421...
+    EXPECT_EQ(mean_at(1.42 * g), 0.0);
+}
+
+// The sampled reference itself on pairs whose answer is known: faces, bands and rims 10 um apart
+// or 10 um into each other (a band on a face, a line contact, is its costliest case), and a
+// small cylinder wholly inside a large one (whose surface holds no point of the small one's).
+TEST(SurfaceSampling, SettlesPairsOfKnownAnswer) {
+    using reference::SampledVerdict;
+    const Quat up = quat_from_z_to({0, 0, 1});
+    const Quat across = quat_from_z_to({1, 0, 0});
+    const double r = 0.005, l = 0.01, e = 1e-5, resolution = 1e-9;
+    const auto verdict = [&](Vec3 x_j, Quat q_j, double r_j = 0.005, double l_j = 0.01) {
+        return reference::sampled_overlap(reference::sampled_cylinder({0, 0, 0}, up, r, l),
+                                          reference::sampled_cylinder(x_j, q_j, r_j, l_j),
+                                          resolution)
+            .verdict;
+    };
+    for (const double sign : {1.0, -1.0}) {
+        const SampledVerdict expected =
+            sign > 0 ? SampledVerdict::apart : SampledVerdict::overlapping;
+        EXPECT_EQ(verdict({0.001, 0, l + sign * e}, up), expected) << "stacked faces " << sign;
+        EXPECT_EQ(verdict({2 * r + sign * e, 0, 0.003}, up), expected) << "bands " << sign;
+        EXPECT_EQ(verdict({0, 0, 0.5 * l + r + sign * e}, across), expected) << "band on face";
+        // Rims corner to corner, s = e apart along the diagonal.
+        const double step = sign * e / std::numbers::sqrt2;
+        EXPECT_EQ(verdict({2 * r + step, 0, l + step}, up), expected) << "rims " << sign;
+    }
+    EXPECT_EQ(verdict({0.001, 0.001, 0.001}, across, 0.001, 0.002), SampledVerdict::overlapping);
+}
+
+// Pairs near the gap: each family of tests/support/pair_families.hpp placed tangent, then moved
+// apart by 0 to 2.4 gaps along the placement direction, at one of the gaps of the analysis
+// (d_p / 400 ... d_p / 50), half of them across the periodic x and y sides of the box.
+struct GapPair {
+    testing::GeneratedPair generated;
+    double gap = 0.0;
+    std::vector<Cylinder> shapes;  // as given to mean_coordination_within_gaps
+    std::vector<Pose> poses;       // i in the box, j wrapped into it
+    Vec3 offset;                   // x_j - x_i at the minimum image
+};
+
+constexpr double gap_box_width = 0.1;  // holds 4 grown bounding radii of a 6:1 rod (68 mm)
+
+std::vector<GapPair> gap_pairs(std::size_t per_family) {
+    constexpr double d_p = 0.01;
+    constexpr double divisors[] = {400.0, 200.0, 100.0, 50.0};
+    std::vector<GapPair> pairs;
+    std::mt19937_64 rng(0x9a9'c0c0ULL);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (testing::PairFamily family : testing::all_pair_families) {
+        for (std::size_t k = 0; k < per_family; ++k) {
+            GapPair p;
+            p.generated = testing::generate_pair(family, k, 0x5eed'9a95ULL, d_p);
+            p.gap = d_p / divisors[k % 4];
+            const testing::GeneratedPair& g = p.generated;
+            const Vec3 x_j = g.tangent_position_j + (2.4 * unit(rng) * p.gap) * g.shift_direction;
+            p.offset = x_j - g.pair.pose_i.position;
+            // i near the low x and y sides every other pair, so that j lies across them.
+            const double margin = k % 2 ? 0.002 : 0.05;
+            const Vec3 x_i{margin, margin, 0.05};
+            Vec3 wrapped = x_i + p.offset;
+            wrapped.x -= gap_box_width * std::floor(wrapped.x / gap_box_width);
+            wrapped.y -= gap_box_width * std::floor(wrapped.y / gap_box_width);
+            p.shapes = {g.pair.cylinder_i, g.pair.cylinder_j};
+            p.poses = {{x_i, g.pair.pose_i.orientation}, {wrapped, g.pair.pose_j.orientation}};
+            pairs.push_back(p);
+        }
+    }
+    return pairs;
+}
+
+// Whether mean_coordination_within_gaps counts the pair as neighbours (each then has one).
+bool counted(const GapPair& p) {
+    const auto mean = mean_coordination_within_gaps(p.shapes, p.poses, gap_box_width, gap_box_width,
+                                                    {-1.0, 1.0}, std::vector<double>{p.gap});
+    EXPECT_TRUE(mean[0].has_value());
+    EXPECT_TRUE(*mean[0] == 0.0 || *mean[0] == 1.0) << *mean[0];
+    return *mean[0] == 1.0;
+}
+
+// The rule against an evaluation of the same rule that shares no code with it: the two grown
+// cylinders (R + g/2, L + g) are searched for a point of one surface inside the other, or proven
+// apart, by subdividing their surfaces (tests/support/surface_sampling.hpp). A pair the sampling
+// leaves undecided (within 1e-4 gaps of touching, or past its patch budget, as a line or face
+// contact just apart may be) is left out: at most 2 % of them.
+TEST(CoordinationWithinGap, MatchesSurfaceSamplingOfTheGrownCylinders) {
+    using reference::SampledVerdict;
+    const std::vector<GapPair> pairs = gap_pairs(40);
+    std::size_t decided = 0, overlapping = 0, undecided = 0, patches = 0;
+    for (const GapPair& p : pairs) {
+        const auto grown = [&](std::size_t k) {
+            return reference::sampled_cylinder(
+                k == 0 ? p.poses[0].position : p.poses[0].position + p.offset,
+                p.poses[k].orientation, p.shapes[k].radius + 0.5 * p.gap,
+                p.shapes[k].length + p.gap);
+        };
+        const reference::SampledOverlap sampled =
+            reference::sampled_overlap(grown(0), grown(1), 1e-4 * p.gap);
+        patches += sampled.patches;
+        if (sampled.verdict == SampledVerdict::undecided) {
+            ++undecided;
+            continue;
+        }
+        ++decided;
+        const bool sampled_overlapping = sampled.verdict == SampledVerdict::overlapping;
+        overlapping += sampled_overlapping;
+        // The support-function reference on the grown pair agrees with the sampling first, so
+        // that a disagreement below points at the rule, not at the references.
+        const double grown_depth =
+            reference::reference_contact(
+                reference::make_ref_cylinder(p.poses[0].position, p.poses[0].orientation,
+                                             p.shapes[0].radius + 0.5 * p.gap,
+                                             p.shapes[0].length + p.gap),
+                reference::make_ref_cylinder(p.poses[0].position + p.offset, p.poses[1].orientation,
+                                             p.shapes[1].radius + 0.5 * p.gap,
+                                             p.shapes[1].length + p.gap))
+                .signed_depth;
+        EXPECT_EQ(grown_depth > 0.0, sampled_overlapping)
+            << "the references disagree: " << testing::family_name(p.generated.family) << " pair "
+            << p.generated.index << ", grown depth " << grown_depth;
+        EXPECT_EQ(counted(p), sampled_overlapping)
+            << testing::family_name(p.generated.family) << " pair " << p.generated.index << ", gap "
+            << p.gap;
+    }
+    std::printf(
+        "%zu pairs: %zu decided by sampling (%zu overlapping), %zu undecided; %zu patches\n",
+        pairs.size(), decided, overlapping, undecided, patches);
+    EXPECT_LE(undecided, pairs.size() / 50);
+    // Both answers are well represented, so that neither a rule that counts all nor one that
+    // counts none would pass.
+    EXPECT_GE(overlapping, decided / 4);
+    EXPECT_GE(decided - overlapping, decided / 4);
+}
+
+// What the rule counts, in surface distances (the support-function reference of
+// tests/support/support_reference.hpp, which shares no code with src/contact): every pair whose
+// surfaces come within g, none more than sqrt 2 g apart, and some between the two (across rims).
+TEST(CoordinationWithinGap, CountsEverySurfaceGapUpToGAndNoneBeyondSqrtTwoG) {
+    const std::vector<GapPair> pairs = gap_pairs(40);
+    const double tolerance = 1e-9;  // of the gap: the reference's precision is ~1e-14 m
+    std::size_t within_gap = 0, beyond_gap = 0, counted_beyond_gap = 0;
+    double largest_counted = 0.0;
+    for (const GapPair& p : pairs) {
+        const auto& pair = p.generated.pair;
+        const double distance =
+            -reference::reference_contact(
+                 reference::make_ref_cylinder(pair.pose_i.position, pair.pose_i.orientation,
+                                              pair.cylinder_i.radius, pair.cylinder_i.length),
+                 reference::make_ref_cylinder(pair.pose_i.position + p.offset,
+                                              pair.pose_j.orientation, pair.cylinder_j.radius,
+                                              pair.cylinder_j.length))
+                 .signed_depth;
+        const bool is_counted = counted(p);
+        const std::string where = std::string(testing::family_name(p.generated.family)) + " pair " +
+                                  std::to_string(p.generated.index);
+        if (distance <= p.gap * (1.0 - tolerance)) {
+            ++within_gap;
+            EXPECT_TRUE(is_counted) << where << ": " << distance / p.gap << " gaps apart";
+        } else {
+            ++beyond_gap;
+            counted_beyond_gap += is_counted;
+        }
+        if (is_counted) {
+            largest_counted = std::max(largest_counted, distance / p.gap);
+            EXPECT_LE(distance, std::numbers::sqrt2 * p.gap * (1.0 + tolerance))
+                << where << ": counted " << distance / p.gap << " gaps apart";
+        }
+    }
+    std::printf(
+        "%zu pairs within the gap, %zu beyond it, %zu of those counted; the furthest counted "
+        "%.3f gaps apart\n",
+        within_gap, beyond_gap, counted_beyond_gap, largest_counted);
+    EXPECT_GE(within_gap, pairs.size() / 4);
+    EXPECT_GE(beyond_gap, pairs.size() / 4);
+    EXPECT_GT(counted_beyond_gap, 0u);
+    EXPECT_GT(largest_counted, 1.1);
 }
 
 TEST(CoordinationWithinGap, RefusesANegativeGap) {
