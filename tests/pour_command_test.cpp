@@ -98,6 +98,10 @@ TEST(PourCommand, NarrowBoxIsAnalysedWithTheGapsItHolds) {
     EXPECT_TRUE(within.contains("dp_over_200")) << within.dump();
     EXPECT_FALSE(within.contains("dp_over_100")) << within.dump();
     EXPECT_FALSE(within.contains("dp_over_50")) << within.dump();
+    // What the numbers count is said beside them (coordination.hpp: not the surface distance).
+    const std::string rule = analysis["coordination"].value("mean_within_gap_rule", "");
+    EXPECT_NE(rule.find("R + g/2 and length L + g"), std::string::npos) << rule;
+    EXPECT_NE(rule.find("sqrt(2) g"), std::string::npos) << rule;
     std::filesystem::remove_all(directory);
 }
 

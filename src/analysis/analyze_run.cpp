@@ -296,6 +296,10 @@ nlohmann::ordered_json analysis_json(const RunAnalysis& a) {
             within["dp_over_" + std::to_string(coordination_gap_divisors[k])] =
                 *a.coordination_within_gap[k];
     j["coordination"]["mean_within_gap"] = within;
+    j["coordination"]["mean_within_gap_rule"] =
+        "mean over the slab particles of the pairs whose cylinders, grown to radius R + g/2 and "
+        "length L + g with g = d_p/k for dp_over_k, overlap: every pair whose surfaces come "
+        "within g, and across rims some up to sqrt(2) g apart (not the surface distance)";
     const ScenarioFractions& s = a.scenarios;
     j["scenarios"] = {{"total_contacts", s.total_contacts},
                       {"unlabelled_contacts", s.unlabelled_contacts},

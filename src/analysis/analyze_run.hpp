@@ -19,8 +19,9 @@
 namespace cylpack::analysis {
 
 // Unset values take the paper's choices (DESIGN.md "Analysis"). Lengths in m unless named.
-// Gaps for the gap-tolerant <CN> (analysis.json coordination.mean_within_gap.dp_over_<k>):
-// d_p / 400, / 200, / 100, / 50, i.e. 0.25 % to 2 % of d_p.
+// Gaps for the gap-tolerant <CN> (analysis.json coordination.mean_within_gap.dp_over_<k>, the
+// grown-cylinder rule of mean_coordination_within_gaps, which coordination.mean_within_gap_rule
+// states): d_p / 400, / 200, / 100, / 50, i.e. 0.25 % to 2 % of d_p.
 inline constexpr int coordination_gap_divisors[] = {400, 200, 100, 50};
 
 // How far the RDF reaches, in units of min(D, L): the requested reach, or the longer dimension

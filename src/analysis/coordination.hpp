@@ -50,11 +50,16 @@ struct ScenarioFractions {
 
 ScenarioFractions scenario_fractions(std::span<const ContactRecord> contacts, Slab slab);
 
-// <CN> counting the pairs that come within a gap of touching, for each gap (m, >= 0): the paper
+// <CN> counting the pairs that come within a gap of touching, for each gap g (m, >= 0): the paper
 // does not say whether its CN allows one, and a bed of rods holds many neighbours just apart. A
-// pair counts where its two cylinders, each grown to radius R + gap/2 and length L + gap, touch
-// (the exact narrow phase): a gap of at most `gap` across two faces or two bands, somewhat more
-// across a rim, whose grown copy is not rounded. Pairs by the minimum image in the periodic x/y
+// pair counts where its two cylinders, each grown to radius R + g/2 and length L + g (band and
+// faces moved out by g/2), touch (the exact narrow phase). That is not the surface distance: it
+// counts every pair whose surfaces come within g, and no pair further apart than sqrt(2) g. The
+// grown cylinder holds every point within g/2 of the cylinder and, at each rim, a square corner
+// whose tip is g/sqrt(2) from the rim; so across two faces or two bands the rule is the gap
+// exactly, and across a rim it admits pairs up to (1/2 + 1/sqrt(2)) g apart (rim to face or
+// band) and sqrt(2) g (rim to rim) (tests/coordination_test.cpp, against a surface distance
+// reference and a sampled evaluation of the rule). Pairs by the minimum image in the periodic x/y
 // box (widths); a gap whose grown bodies the box does not hold twice over (the neighbour grid's
 // condition, width >= 4 bounding radii; a box at the config's limit of two bounding diameters
 // holds none) gets no value rather than an ambiguous count. Mean over the particles whose centre
