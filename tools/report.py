@@ -283,8 +283,8 @@ def key_numbers(analysis):
         ("scenarios ff / fb / fe / bb / be / ee", " / ".join(
             "%.3f" % a["scenarios"][k] for k in ("face-face", "face-band", "face-edge",
                                                  "band-band", "band-edge", "edge-edge"))),
-        ("RDF first peak", "g = %.3g at r = %.3g min(D,L)" % (a["rdf"]["peak_g"],
-                                                              a["rdf"]["peak_r_over_min_dl"])),
+        ("RDF highest peak", "g = %.3g at r = %.3g min(D,L)" % (a["rdf"]["peak_g"],
+                                                                a["rdf"]["peak_r_over_min_dl"])),
         ("χ slab / bottom layer (%s form)" % a["orientation"]["slab"]["chi_form"],
          "%.3f ± %.3f / %.3f" % (a["orientation"]["slab"]["chi"],
                                  a["orientation"]["slab"]["chi_%s_standard_error" % (

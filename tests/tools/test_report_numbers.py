@@ -244,7 +244,7 @@ TABLE = [
     ("scenarios ff / fb / fe / bb / be / ee", [], " / ".join(["{}"] * 6),
      [Json("scenarios." + k) for k in ("face-face", "face-band", "face-edge", "band-band",
                                        "band-edge", "edge-edge")]),
-    ("RDF first peak", [], "g = {} at r = {} min(D,L)",
+    ("RDF highest peak", [], "g = {} at r = {} min(D,L)",
      [Json("rdf.peak_g"), Json("rdf.peak_r_over_min_dl")]),
     ("χ slab / bottom layer ({w} form)",
      [Text("χ form", lambda c: c.analysis["orientation"]["slab"]["chi_form"])], "{} ± {} / {}",
