@@ -17,7 +17,9 @@ foreach(test_source ${CYLPACK_TESTS})
   target_compile_definitions(${test_name} PRIVATE CYLPACK_BINARY="$<TARGET_FILE:cylpack>"
                                                   CYLPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${test_name} cylpack)
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+  # Passive OpenMP waiting: ctest runs two multi-threaded tests at once on two cores, and spinning
+  # workers then slow both many times over (the results are the same either way).
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
 endforeach()
 
 # The analysis scripts of tools/: one unittest file per script, tests/tools/test_*.py.
@@ -26,5 +28,5 @@ file(GLOB CYLPACK_TOOL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools
 foreach(test_script ${CYLPACK_TOOL_TESTS})
   get_filename_component(test_name ${test_script} NAME_WE)
   add_test(NAME tools.${test_name} COMMAND ${Python3_EXECUTABLE} ${test_script})
-  set_tests_properties(tools.${test_name} PROPERTIES ENVIRONMENT "CYLPACK_BINARY=$<TARGET_FILE:cylpack>")
+  set_tests_properties(tools.${test_name} PROPERTIES ENVIRONMENT "CYLPACK_BINARY=$<TARGET_FILE:cylpack>;OMP_WAIT_POLICY=passive")
 endforeach()
