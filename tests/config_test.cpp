@@ -1,18 +1,22 @@
 // Run configuration: Table 2 defaults, printing and parsing back, validation messages, --set, the
-// command.
+// command, and the key reference (docs/config.md).
 #include "io/config.hpp"
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace cylpack {
@@ -554,6 +558,250 @@ TEST(ConfigCommand, BadConfigFailsWithTheMessage) {
     EXPECT_NE(result.status, 0);
     EXPECT_NE(result.output.find("did you mean 'particles.aspect_ratio'?"), std::string::npos)
         << result.output;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The key reference, `cylpack config --markdown` and docs/config.md
+
+// One key row of the Markdown reference, with the `## table` heading it stands under.
+struct ReferenceRow {
+    std::string table;
+    std::vector<std::string> cells;  // key, unit, default, allowed, meaning; escapes kept
+};
+
+std::vector<ReferenceRow> reference_rows(const std::string& markdown) {
+    std::vector<ReferenceRow> rows;
+    std::istringstream lines(markdown);
+    std::string table;
+    for (std::string line; std::getline(lines, line);) {
+        if (line.starts_with("## ")) table = line.substr(3);
+        if (!line.starts_with("| `")) continue;
+        ReferenceRow row{table, {}};
+        std::string cell;
+        for (std::size_t k = 1; k < line.size(); ++k) {  // split on '|' that is not "\|"
+            if (line[k] == '|' && line[k - 1] != '\\') {
+                const auto begin = cell.find_first_not_of(' ');
+                const auto end = cell.find_last_not_of(' ');
+                row.cells.push_back(
+                    begin == std::string::npos ? "" : cell.substr(begin, end - begin + 1));
+                cell.clear();
+            } else {
+                cell += line[k];
+            }
+        }
+        rows.push_back(std::move(row));
+    }
+    return rows;
+}
+
+// The text between the first pair of backticks, "" when there is none.
+std::string first_code_span(const std::string& cell) {
+    const auto open = cell.find('`');
+    const auto close = cell.find('`', open + 1);
+    return open == std::string::npos || close == std::string::npos
+               ? ""
+               : cell.substr(open + 1, close - open - 1);
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+    std::ifstream stream(path, std::ios::binary);
+    std::ostringstream text;
+    text << stream.rdbuf();
+    return text.str();
+}
+
+// The first line where two texts differ, both versions, for a failure message.
+std::string first_difference(const std::string& expected, const std::string& actual) {
+    std::istringstream a(expected), b(actual);
+    std::string line_a, line_b;
+    for (int line = 1;; ++line) {
+        const bool more_a = static_cast<bool>(std::getline(a, line_a));
+        const bool more_b = static_cast<bool>(std::getline(b, line_b));
+        if (!more_a && !more_b) return "the texts differ only in their line endings";
+        if (!more_a || !more_b || line_a != line_b) {
+            return "first difference at line " + std::to_string(line) +
+                   ":\n  generated: " + (more_a ? line_a : "(end of text)") +
+                   "\n  docs/config.md: " + (more_b ? line_b : "(end of file)");
+        }
+    }
+}
+
+// docs/config.md is what the command prints, byte for byte: a key added to or changed in the
+// key table fails here until the file is regenerated.
+TEST(ConfigReference, DocsConfigMdIsWhatTheCommandPrints) {
+    const CommandResult result = run_command("config --markdown");
+    ASSERT_EQ(result.status, 0) << result.output;
+    const std::filesystem::path committed =
+        std::filesystem::path(CYLPACK_SOURCE_DIR) / "docs" / "config.md";
+    ASSERT_TRUE(std::filesystem::exists(committed)) << committed;
+    const std::string file = read_text_file(committed);
+    EXPECT_TRUE(result.output == file)
+        << "docs/config.md is stale: it must be exactly what `cylpack config --markdown` "
+           "prints. Regenerate it with\n  cd "
+        << CYLPACK_SOURCE_DIR << " && " << CYLPACK_BINARY
+        << " config --markdown --output docs/config.md\n"
+        << first_difference(result.output, file);
+}
+
+TEST_F(ConfigOnDisk, MarkdownGoesToTheOutputFileToo) {
+    const auto path = directory_ / "config.md";
+    const CommandResult written =
+        run_command("config --markdown --output \"" + path.string() + "\"");
+    ASSERT_EQ(written.status, 0) << written.output;
+    EXPECT_EQ(written.output, "");
+    EXPECT_EQ(read_text_file(path), run_command("config --markdown").output);
+}
+
+// It documents the defaults, so a case file or --set has no place beside it; and --help says so.
+TEST(ConfigReference, MarkdownRefusesACaseFileOrSetAndIsInTheHelp) {
+    const CommandResult with_set = run_command("config --markdown --set particles.count=5");
+    EXPECT_NE(with_set.status, 0);
+    EXPECT_NE(with_set.output.find("excludes"), std::string::npos) << with_set.output;
+    const CommandResult with_file = run_command("config --markdown case.toml");
+    EXPECT_NE(with_file.status, 0);
+    EXPECT_NE(with_file.output.find("excludes"), std::string::npos) << with_file.output;
+    const CommandResult help = run_command("config --help");
+    EXPECT_EQ(help.status, 0);
+    EXPECT_NE(help.output.find("--markdown"), std::string::npos) << help.output;
+    EXPECT_NE(help.output.find("docs/config.md"), std::string::npos) << help.output;
+}
+
+TEST(ConfigReference, ListsEveryKeyOnceUnderItsTable) {
+    const auto rows = reference_rows(config_reference_markdown());
+    ASSERT_EQ(rows.size(), config_keys().size());
+    for (const KeyDescriptor& key : config_keys()) {
+        const std::string name = "`" + std::string(key.key) + "`";
+        const auto count = std::count_if(rows.begin(), rows.end(), [&](const ReferenceRow& r) {
+            return !r.cells.empty() && r.cells[0] == name;
+        });
+        EXPECT_EQ(count, 1) << key.key;
+        for (const ReferenceRow& row : rows) {
+            if (row.cells.empty() || row.cells[0] != name) continue;
+            EXPECT_EQ(row.table, key.table()) << key.key;
+            ASSERT_EQ(row.cells.size(), 5u)
+                << key.key << ": " << ::testing::PrintToString(row.cells);
+            EXPECT_FALSE(row.cells[4].empty()) << key.key << " has no meaning";
+        }
+    }
+}
+
+// The default column, read as TOML by the config parser, is the default configuration.
+TEST(ConfigReference, DefaultsReadBackAsTheDefaults) {
+    std::string toml_text;
+    std::string table;
+    for (const ReferenceRow& row : reference_rows(config_reference_markdown())) {
+        ASSERT_GE(row.cells.size(), 3u);
+        const std::string key = first_code_span(row.cells[0]);
+        const std::string value = first_code_span(row.cells[2]);
+        ASSERT_FALSE(value.empty()) << key;
+        if (row.table != table) toml_text += "[" + (table = row.table) + "]\n";
+        toml_text += key.substr(key.find('.') + 1) + " = " + value + "\n";
+    }
+    EXPECT_EQ(parse_config(toml_text, "docs/config.md"), Config{}) << toml_text;
+}
+
+// A documented bound, as the reference writes it: "> 0", ">= 0", "[0.05, 20]", "(-1, 0.5)".
+struct DocumentedRange {
+    std::optional<double> min, max;
+    bool min_open = false, max_open = false;
+};
+
+std::optional<DocumentedRange> parse_documented_range(const std::string& text) {
+    DocumentedRange range;
+    const auto number = [](const std::string& t) { return std::stod(t); };
+    if (text.starts_with(">= ")) {
+        range.min = number(text.substr(3));
+    } else if (text.starts_with("> ")) {
+        range.min = number(text.substr(2));
+        range.min_open = true;
+    } else if (text.starts_with("<= ")) {
+        range.max = number(text.substr(3));
+    } else if (text.starts_with("< ")) {
+        range.max = number(text.substr(2));
+        range.max_open = true;
+    } else if ((text.front() == '[' || text.front() == '(') &&
+               (text.back() == ']' || text.back() == ')') && text.find(", ") != std::string::npos) {
+        const auto comma = text.find(", ");
+        range.min = number(text.substr(1, comma - 1));
+        range.max = number(text.substr(comma + 2, text.size() - comma - 3));
+        range.min_open = text.front() == '(';
+        range.max_open = text.back() == ')';
+    } else {
+        return std::nullopt;
+    }
+    return range;
+}
+
+bool out_of_range_reported(std::string_view key, const std::string& value) {
+    for (const auto& problem : override_problems({std::string(key) + "=" + value})) {
+        if (problem.find(std::string(key) + " = ") != std::string::npos &&
+            problem.find("is out of range") != std::string::npos)
+            return true;
+    }
+    return false;
+}
+
+// The shortest text that reads back as value, spelled as TOML: "0.0", "2e-06", "20.00002".
+std::string toml_number(double value, bool integer) {
+    if (integer) return std::to_string(static_cast<long long>(value));
+    std::array<char, 64> buffer{};
+    const auto end = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value).ptr;
+    std::string text(buffer.data(), end);
+    if (text.find_first_of(".e") == std::string::npos) text += ".0";
+    return text;
+}
+
+// The allowed column is what validation enforces: at each documented bound and a step beyond it,
+// --set is refused as out of range exactly where the reference says the value is not allowed.
+TEST(ConfigReference, AllowedRangesAreWhatValidationEnforces) {
+    int checked_bounds = 0;
+    for (const ReferenceRow& row : reference_rows(config_reference_markdown())) {
+        const std::string key = first_code_span(row.cells[0]);
+        const KeyDescriptor* descriptor = find_config_key(key);
+        ASSERT_NE(descriptor, nullptr) << key;
+        const bool integer = std::holds_alternative<FieldAccess<std::int64_t>>(descriptor->field);
+        const bool real = std::holds_alternative<FieldAccess<double>>(descriptor->field);
+        if (!integer && !real) continue;
+        const auto range = parse_documented_range(first_code_span(row.cells[3]));
+        ASSERT_TRUE(range.has_value()) << key << ": allowed range not understood: " << row.cells[3];
+        const auto step = [&](double bound) {
+            return integer ? 1.0 : 1e-6 * std::max(1.0, std::fabs(bound));
+        };
+        const auto expect = [&](double value, bool allowed) {
+            EXPECT_EQ(out_of_range_reported(key, toml_number(value, integer)), !allowed)
+                << key << " = " << toml_number(value, integer) << " is documented as "
+                << (allowed ? "allowed" : "not allowed") << " (" << row.cells[3] << ")";
+        };
+        if (range->min) {
+            expect(*range->min, !range->min_open);
+            expect(*range->min - step(*range->min), false);
+            expect(*range->min + step(*range->min), true);
+            ++checked_bounds;
+        } else {
+            expect(integer ? -1.0e12 : -1.0e300, true);
+        }
+        if (range->max) {
+            expect(*range->max, !range->max_open);
+            expect(*range->max + step(*range->max), false);
+            expect(*range->max - step(*range->max), true);
+            ++checked_bounds;
+        } else {
+            expect(integer ? 1.0e12 : 1.0e300, true);
+        }
+    }
+    // Every numeric key of the table has a lower bound, and some an upper one.
+    EXPECT_GT(checked_bounds, static_cast<int>(config_keys().size()) / 2);
+}
+
+// Prose that Markdown would take for markup is escaped, so that "E* and G*" and "<CN>" show as
+// written.
+TEST(ConfigReference, MarkupInTheProseIsEscaped) {
+    const std::string markdown = config_reference_markdown();
+    EXPECT_EQ(markdown.find("<CN>"), std::string::npos);
+    EXPECT_NE(markdown.find("&lt;CN>"), std::string::npos);
+    EXPECT_EQ(markdown.find("runs/<timestamp>"), std::string::npos);
+    EXPECT_NE(markdown.find("E\\* and G\\*"), std::string::npos);
+    EXPECT_NE(markdown.find("-1 < nu < 0.5"), std::string::npos);  // no tag: left as written
 }
 
 }  // namespace

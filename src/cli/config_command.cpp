@@ -1,4 +1,5 @@
-// `cylpack config`: prints the default configuration, or a case file resolved and validated.
+// `cylpack config`: prints the default configuration, or a case file resolved and validated, or
+// the reference of every key as Markdown (docs/config.md).
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -17,15 +18,20 @@ struct ConfigOptions {
     std::string case_file;
     std::vector<std::string> overrides;
     std::string output;
+    bool markdown = false;
 };
 
 int run_config(const ConfigOptions& options) {
     std::string text;
     try {
-        const std::optional<std::filesystem::path> file =
-            options.case_file.empty() ? std::nullopt
-                                      : std::optional<std::filesystem::path>(options.case_file);
-        text = to_toml(load_config(file, options.overrides));
+        if (options.markdown) {
+            text = config_reference_markdown();
+        } else {
+            const std::optional<std::filesystem::path> file =
+                options.case_file.empty() ? std::nullopt
+                                          : std::optional<std::filesystem::path>(options.case_file);
+            text = to_toml(load_config(file, options.overrides));
+        }
     } catch (const ConfigError& error) {
         std::cerr << "cylpack config: " << error.what() << "\n";
         return 1;
@@ -50,9 +56,18 @@ void add_config_command(CLI::App& app, int& exit_code) {
     auto* command = app.add_subcommand(
         "config",
         "Print the default configuration as commented TOML; with a case file or --set, print "
-        "that configuration resolved and validated");
-    command->add_option("case", options->case_file, "TOML case file to resolve and check");
+        "that configuration resolved and validated; with --markdown, the reference of every key "
+        "(docs/config.md)");
+    auto* case_file =
+        command->add_option("case", options->case_file, "TOML case file to resolve and check");
     add_set_option(*command, options->overrides);
+    command
+        ->add_flag("--markdown", options->markdown,
+                   "Print the reference of every key instead, as Markdown: by table, each key's "
+                   "unit, default, allowed range and meaning (docs/config.md is this output: "
+                   "cylpack config --markdown --output docs/config.md)")
+        ->excludes(case_file)
+        ->excludes("--set");
     command->add_option("-o,--output", options->output, "Write to FILE instead of standard output")
         ->type_name("FILE");
     command->callback([options, &exit_code] { exit_code = run_config(*options); });

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -792,6 +793,85 @@ std::string to_toml(const Config& config) {
                        ", " + bounds;
             }
             out += "\n" + std::string(key.name()) + " = " + toml_value(key, config) + "\n";
+        }
+    }
+    return out;
+}
+
+namespace {
+
+// Prose for a Markdown table cell: a backslash, '|' and '*' would otherwise end the cell or start
+// emphasis, and '<' before a letter would open an HTML tag ("<CN>", "runs/<timestamp>").
+std::string markdown_text(std::string_view text) {
+    std::string out;
+    for (std::size_t k = 0; k < text.size(); ++k) {
+        const char ch = text[k];
+        const char next = k + 1 < text.size() ? text[k + 1] : ' ';
+        if (ch == '\\' || ch == '|' || ch == '*') {
+            out += '\\';
+            out += ch;
+        } else if (ch == '<' && (std::isalpha(static_cast<unsigned char>(next)) || next == '/' ||
+                                 next == '!' || next == '?')) {
+            out += "&lt;";
+        } else {
+            out += ch;
+        }
+    }
+    return out;
+}
+
+// "integer, `> 0`", "`[0.05, 20]`: the shapes cylpack accepts", "`true` or `false`", "text".
+std::string markdown_allowed(const KeyDescriptor& key) {
+    std::string text;
+    if (std::holds_alternative<FieldAccess<bool>>(key.field)) return "`true` or `false`";
+    if (std::holds_alternative<FieldAccess<std::string>>(key.field)) return "text";
+    if (std::holds_alternative<FieldAccess<std::int64_t>>(key.field)) text = "integer, ";
+    text += "`" + key.range.describe() + "`";
+    if (!key.reason.empty()) text += ": " + markdown_text(key.reason);
+    return text;
+}
+
+}  // namespace
+
+std::string config_reference_markdown() {
+    const Config defaults;
+    std::string out =
+        "# Configuration reference\n"
+        "\n"
+        "<!-- Generated from the key table in src/io/config.cpp by `cylpack config --markdown`;\n"
+        "     edit the table, not this file, and regenerate it from the repository root with\n"
+        "     `./build/cylpack config --markdown --output docs/config.md`. -->\n"
+        "\n"
+        "Every key of a cylpack run configuration, by table. A case file is TOML in SI units; a "
+        "key it leaves out takes the default below (the paper's Table 2 at L/D = 1 where the "
+        "paper gives one). `--set table.key=value` overrides one key after the file, the value "
+        "written as in TOML (a string key also takes a bare word). `cylpack config` prints "
+        "every key as commented TOML with its default, `cylpack config case.toml` a case file "
+        "resolved and validated. An unknown table or key is an error that names it and the "
+        "nearest known one, and so is a value of the wrong type or outside its allowed range "
+        "(`[a, b]` includes both ends, `(a, b)` neither).\n"
+        "\n"
+        "Besides each key's own range, a configuration must fit its box: `box.width_x` and "
+        "`box.width_y` at least twice the particle's bounding diameter (else a particle would "
+        "touch its own periodic image), `box.height` - `insertion.fill_bottom` at least one "
+        "bounding diameter, and the particles' volume at most half of the fill region "
+        "`box.width_x` × `box.width_y` × (`box.height` - `insertion.fill_bottom`).\n"
+        "\n"
+        "Tables:";
+    for (std::size_t t = 0; t < table_list.size(); ++t) {
+        const std::string name(table_list[t].name);
+        out += (t == 0 ? " " : ", ") + ("[" + name + "](#" + name + ")");
+    }
+    out += ".\n";
+    for (const auto& table : table_list) {
+        out += "\n## " + std::string(table.name) + "\n\n" + markdown_text(table.meaning) + "\n\n";
+        out += "| key | unit | default | allowed | meaning |\n|---|---|---|---|---|\n";
+        for (const auto& key : key_table) {
+            if (key.table() != table.name) continue;
+            const std::string unit = key.unit == "-" ? "–" : markdown_text(key.unit);
+            out += "| `" + std::string(key.key) + "` | " + unit + " | `" +
+                   toml_value(key, defaults) + "` | " + markdown_allowed(key) + " | " +
+                   markdown_text(key.meaning) + " |\n";
         }
     }
     return out;

@@ -183,6 +183,10 @@ std::vector<std::string> validate_config(const Config& config);
 // same Config bit for bit. Used for `cylpack config` and a run directory's config.toml.
 std::string to_toml(const Config& config);
 
+// The reference of every key as Markdown, by table: name, unit, default (Config{}), allowed range
+// with its reason, meaning. `cylpack config --markdown` prints it; docs/config.md is its output.
+std::string config_reference_markdown();
+
 // Adds the repeatable `--set key=value` option of the commands that load a config.
 void add_set_option(CLI::App& command, std::vector<std::string>& overrides);
 
