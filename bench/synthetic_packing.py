@@ -36,7 +36,7 @@ while k < 10000:
     layer += 1
 open("packing.csv", "w").write("id,x,y,z,qw,qx,qy,qz,R,L,vx,vy,vz,wx,wy,wz\n" + "\n".join(rows) + "\n")
 labels = ["face-face", "face-band", "face-edge", "band-band-parallel", "band-band-skewed", "band-edge", "edge-edge"]
-c = ["i,j,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz"]
+c = ["i,j,partner,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz,wall"]
 for (ix, iy, lz), i in idx.items():
     for d in ((1, 0, 0), (0, 1, 0), (0, 0, 1)):
         key = ((ix + d[0]) % n_side, (iy + d[1]) % n_side, lz + d[2])
@@ -45,9 +45,9 @@ for (ix, iy, lz), i in idx.items():
         a, b = pos[i], pos[j]
         f = random.expovariate(1.0) * 0.02 * (1 + 0.05 * (40 - lz))
         p = [(a[m] + b[m]) / 2 for m in range(3)]
-        c.append("%d,%d,%s,1e-6,%d,%d,%d,%r,%r,%r,%r,0,0,0" % (min(i, j), max(i, j), random.choice(labels), *d, *p, f))
+        c.append("%d,%d,particle,%s,1e-6,%d,%d,%d,%r,%r,%r,%r,0,0,0," % (min(i, j), max(i, j), random.choice(labels), *d, *p, f))
     if lz == 0:
-        c.append("%d,wall,face-plane,1e-6,0,0,-1,%r,%r,0,%r,0,0,0" % (i, pos[i][0], pos[i][1], 0.5))
+        c.append("%d,-1,wall,face-plane,1e-6,0,0,-1,%r,%r,0,%r,0,0,0,floor" % (i, pos[i][0], pos[i][1], 0.5))
 open("contacts.csv", "w").write("\n".join(c) + "\n")
 config = subprocess.run([cylpack, "config"], check=True, capture_output=True, text=True).stdout
 open("config.toml", "w").write(config)

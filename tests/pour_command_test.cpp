@@ -43,8 +43,9 @@ TEST(PourCommand, TinyRunWritesTheRunDirectory) {
     ASSERT_EQ(status, 0) << read_file(log);
     EXPECT_EQ(first_line(read_file(directory / "packing.csv")),
               "id,x,y,z,qw,qx,qy,qz,R,L,vx,vy,vz,wx,wy,wz");
+    // DESIGN.md's columns in its order, then the wall's name.
     EXPECT_EQ(first_line(read_file(directory / "contacts.csv")),
-              "i,j,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz");
+              "i,j,partner,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz,wall");
     const std::string config = read_file(directory / "config.toml");
     EXPECT_NE(config.find("seed = 5"), std::string::npos);
     EXPECT_NE(config.find("threads = 2"), std::string::npos);

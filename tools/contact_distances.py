@@ -26,6 +26,7 @@ import math
 import sys
 from collections import Counter, defaultdict
 
+from contacts_csv import read_contacts
 from sweep_cases import cases_by_aspect_ratio
 
 LABELS = ["face-face", "face-band", "face-edge", "band-band", "band-edge", "edge-edge"]
@@ -39,18 +40,17 @@ def distances(case, unit):
         centre = {int(r["id"]): (float(r["x"]), float(r["y"]), float(r["z"]))
                   for r in csv.DictReader(f)}
     by_label = defaultdict(list)
-    with open(case / "contacts.csv", newline="") as f:
-        for r in csv.DictReader(f):
-            if r["j"] == "wall":
-                continue
-            a, b = centre[int(r["i"])], centre[int(r["j"])]
-            dx, dy, dz = b[0] - a[0], b[1] - a[1], b[2] - a[2]
-            dx -= width_x * round(dx / width_x)
-            dy -= width_y * round(dy / width_y)
-            label = r["scenario"]
-            if label.startswith("band-band"):
-                label = "band-band"
-            by_label[label].append(math.sqrt(dx * dx + dy * dy + dz * dz) / unit)
+    for r in read_contacts(case / "contacts.csv"):
+        if r["partner"] == "wall":
+            continue
+        a, b = centre[int(r["i"])], centre[r["j"]]
+        dx, dy, dz = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+        dx -= width_x * round(dx / width_x)
+        dy -= width_y * round(dy / width_y)
+        label = r["scenario"]
+        if label.startswith("band-band"):
+            label = "band-band"
+        by_label[label].append(math.sqrt(dx * dx + dy * dy + dz * dz) / unit)
     return by_label
 
 

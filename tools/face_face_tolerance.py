@@ -16,6 +16,8 @@ import math
 import pathlib
 import sys
 
+from contacts_csv import read_contacts
+
 TOLERANCES_DEG = (1, 2, 5, 10, 15)
 
 
@@ -38,16 +40,16 @@ def main():
     for run in args.runs:
         try:
             with open(run / "packing.csv", newline="") as f:
-                axes = {r["id"]: unit_axis(*(float(r[k]) for k in ("qw", "qx", "qy", "qz")))
+                axes = {int(r["id"]): unit_axis(*(float(r[k]) for k in ("qw", "qx", "qy", "qz")))
                         for r in csv.DictReader(f)}
-            with open(run / "contacts.csv", newline="") as f:
-                contacts = [r for r in csv.DictReader(f) if r["j"] != "wall"]
-        except (OSError, KeyError) as e:
+            contacts = [r for r in read_contacts(run / "contacts.csv")
+                        if r["partner"] == "particle"]
+        except (OSError, KeyError, ValueError) as e:
             sys.exit(f"face_face_tolerance: {run}: {e}")
         for c in contacts:
             total += 1
             labelled += c["scenario"] == "face-face"
-            a_i, a_j = axes[c["i"]], axes[c["j"]]
+            a_i, a_j = axes[int(c["i"])], axes[c["j"]]
             n = (float(c["nx"]), float(c["ny"]), float(c["nz"]))
             parallel, along_i, along_j = abs(dot(a_i, a_j)), abs(dot(a_i, n)), abs(dot(a_j, n))
             for t in TOLERANCES_DEG:

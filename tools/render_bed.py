@@ -20,7 +20,11 @@ import math
 import os
 import shutil
 import subprocess
+import sys
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import contacts_csv  # noqa: E402  (beside this file)
 
 # Colour maps as stops sampled from matplotlib's viridis and inferno (so the HTML legend, drawn
 # as a CSS gradient from the same stops, matches the pictures without matplotlib).
@@ -93,8 +97,8 @@ def read_particles(run):
 
 
 def read_contacts(run):
-    with open(os.path.join(run, "contacts.csv"), newline="") as f:
-        return list(csv.DictReader(f))
+    """contacts.csv of either form as contacts_csv.contact_row gives it (j an int, -1 a wall)."""
+    return contacts_csv.read_contacts(os.path.join(run, "contacts.csv"))
 
 
 def total_force(c):
@@ -207,10 +211,10 @@ def picture_specs(particles, contacts, widths, weight):
         f = total_force(c)
         pi = particles[i]
         start = (pi["x_m"], pi["y_m"], pi["z_m"])
-        if c["j"] == "wall":
+        if c["partner"] == "wall":
             end = (float(c["px"]), float(c["py"]), float(c["pz"]))
         else:
-            pj = particles[int(c["j"])]
+            pj = particles[c["j"]]
             d = (minimum_image(pj["x_m"] - start[0], widths[0]),
                  minimum_image(pj["y_m"] - start[1], widths[1]), pj["z_m"] - start[2])
             end = tuple(start[k] + d[k] for k in range(3))

@@ -11,6 +11,8 @@ import math
 import pathlib
 import re
 
+from contacts_csv import contact_row
+
 CASE_NAME = re.compile(r"ar([0-9.]+)(_r[0-9]+)?")
 
 
@@ -94,7 +96,7 @@ def force_network_segments(case):
         return None
     try:
         packing = {int(r["id"]): r for r in _rows(case / "packing.csv")}
-        contacts = _rows(case / "contacts.csv")
+        contacts = [contact_row(r) for r in _rows(case / "contacts.csv")]
     except (OSError, KeyError, ValueError):
         try:
             return [tuple(float(r[k]) for k in FORCE_NETWORK_HEADER)
@@ -111,9 +113,9 @@ def force_network_segments(case):
     weight = density * math.pi * dp ** 3 / 4.0 * 9.81
     segments = []
     for c in contacts:
-        if c["j"] == "wall":
+        if c["partner"] == "wall":
             continue
-        pi, pj = packing[int(c["i"])], packing[int(c["j"])]
+        pi, pj = packing[int(c["i"])], packing[c["j"]]
         xi, zi, xj, zj = float(pi["x"]), float(pi["z"]), float(pj["x"]), float(pj["z"])
         xj -= width_x * round((xj - xi) / width_x)
         f = math.sqrt(float(c["fn"]) ** 2 + float(c["ftx"]) ** 2 + float(c["fty"]) ** 2 +

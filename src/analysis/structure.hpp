@@ -21,7 +21,7 @@
 
 namespace cylpack::analysis {
 
-// The j of a contact with the floor (contacts.csv writes it as `wall`).
+// The j of a contact with a wall, as contacts.csv writes it (its older form wrote `wall`).
 inline constexpr int wall_id = -1;
 
 // One row of contacts.csv. normal is unit from i to j (into the wall for j = wall_id),

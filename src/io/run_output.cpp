@@ -63,22 +63,25 @@ std::string packing_csv(const Simulation& s) {
 std::string contacts_csv(const Simulation& s) {
     std::string out(contacts_header);
     out += '\n';
-    const auto row = [&out](const ContactGeometry& g, const ContactForce& f) {
+    const auto row = [&out](std::int64_t i, std::int64_t j, std::string_view wall,
+                            const ContactGeometry& g, const ContactForce& f) {
+        out += std::to_string(i) + ',' + std::to_string(j) + ',';
+        out += wall.empty() ? "particle" : "wall";
         out += ',';
         out += scenario_name(g.scenario);
         append_numbers(out, {g.overlap, g.normal.x, g.normal.y, g.normal.z, g.point.x, g.point.y,
                              g.point.z, f.normal_force, f.tangential_force.x, f.tangential_force.y,
                              f.tangential_force.z});
+        out += ',';
+        out += wall;
         out += '\n';
     };
     for (const PairContact& c : s.pair_contacts()) {
-        out += std::to_string(s.ids()[c.i]) + ',' + std::to_string(s.ids()[c.j]);
-        row(c.geometry, c.force);
+        row(s.ids()[c.i], s.ids()[c.j], "", c.geometry, c.force);
     }
     for (std::size_t p = 0; p < s.size(); ++p) {
         if (!s.wall_geometries()[p].touching) continue;
-        out += std::to_string(s.ids()[p]) + ",wall";
-        row(s.wall_geometries()[p], s.wall_forces()[p]);
+        row(s.ids()[p], wall_id, floor_wall_name, s.wall_geometries()[p], s.wall_forces()[p]);
     }
     return out;
 }

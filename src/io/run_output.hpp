@@ -12,8 +12,12 @@
 namespace cylpack::io {
 
 inline constexpr std::string_view packing_header = "id,x,y,z,qw,qx,qy,qz,R,L,vx,vy,vz,wx,wy,wz";
+// DESIGN.md's columns in its order, then `wall`: the wall's name in a wall row, empty otherwise.
 inline constexpr std::string_view contacts_header =
-    "i,j,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz";
+    "i,j,partner,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz,wall";
+// The name of the only wall the engine has, in contacts.csv's `wall` column (DESIGN.md names the
+// rest); its j is wall_id, -1, as in the VTK frames.
+inline constexpr std::string_view floor_wall_name = "floor";
 
 // Writes text to path through "<path>.tmp" and a rename, so a reader never sees half a file.
 // Throws std::runtime_error naming the path.
@@ -23,9 +27,10 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view text)
 // angular velocity, rad/s.
 std::string packing_csv(const Simulation& simulation);
 
-// One row per touching pair (i < j) in (i, j) order, then one per floor contact with j = wall.
-// n points from i to j (into the wall for j = wall); fn the normal force magnitude (N) and ft
-// the tangential force on i (N).
+// One row per touching pair (i < j) in (i, j) order with partner = particle, then one per floor
+// contact with j = -1, partner = wall and wall = floor; j is numeric in every row. n points from
+// i to j (into the wall for a wall row); fn the normal force magnitude (N) and ft the tangential
+// force on i (N).
 std::string contacts_csv(const Simulation& simulation);
 
 // The contact list of contacts_csv as a VTK line frame (vtk_writer.hpp): a pair contact from

@@ -114,6 +114,34 @@ std::array<std::size_t, N> locate_columns(const CsvRecord& header,
     return position;
 }
 
+// Position of an optional column, or npos when the header does not name it; named twice is a
+// problem.
+std::size_t locate_optional_column(const CsvRecord& header, std::string_view column,
+                                   Problems& problems) {
+    std::size_t position = std::string::npos;
+    for (std::size_t k = 0; k < header.fields.size(); ++k) {
+        if (trim_field(header.fields[k]) != column) continue;
+        if (position != std::string::npos) {
+            problems.add(header.line, k + 1,
+                         "duplicate header field '" + std::string(column) + "'");
+        } else {
+            position = k;
+        }
+    }
+    return position;
+}
+
+// A wall's name in contacts.csv's `wall` column (DESIGN.md): floor, x0, x1, y0, y1, tube, or
+// mesh:<triangle index>.
+bool is_wall_name(std::string_view name) {
+    for (const std::string_view plain : {"floor", "x0", "x1", "y0", "y1", "tube"})
+        if (name == plain) return true;
+    constexpr std::string_view mesh = "mesh:";
+    if (!name.starts_with(mesh) || name.size() == mesh.size()) return false;
+    const std::string_view index = name.substr(mesh.size());
+    return index.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
 // Parses the listed numeric columns of a row into value[]; every failure is a problem.
 template <std::size_t N>
 bool read_numbers(const CsvRecord& row, const std::array<std::string_view, N>& columns,
@@ -223,6 +251,9 @@ std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::pa
     const auto position =
         locate_columns(table.header, contact_columns,
                        "i,j,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz", problems);
+    // The current form's columns; the older form has neither and writes j = `wall`.
+    const std::size_t partner_column = locate_optional_column(table.header, "partner", problems);
+    const std::size_t wall_column = locate_optional_column(table.header, "wall", problems);
     problems.throw_if_any();
 
     std::vector<analysis::ContactRecord> contacts;
@@ -230,7 +261,7 @@ std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::pa
     const auto read_particle = [&](const CsvRecord& row, std::size_t column, std::string_view name,
                                    bool wall_allowed, int& out) {
         const std::string_view field = trim_field(row.fields[position[column]]);
-        if (wall_allowed && field == "wall") {
+        if (wall_allowed && field == "wall") {  // the older form
             out = analysis::wall_id;
             return true;
         }
@@ -239,23 +270,65 @@ std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::pa
         if (!parse_id(field, id, problem)) {
             problems.add(row.line, position[column] + 1,
                          "column '" + std::string(name) + "': " + problem +
-                             (wall_allowed ? " or `wall`" : ""));
+                             (wall_allowed ? ", -1 for a wall, or `wall`" : ""));
             return false;
+        }
+        if (wall_allowed && id == analysis::wall_id) {
+            out = analysis::wall_id;
+            return true;
         }
         if (id < 0 || static_cast<std::size_t>(id) >= particle_count) {
             problems.add(row.line, position[column] + 1,
                          "column '" + std::string(name) + "': particle id " + std::to_string(id) +
                              " out of range: packing.csv holds ids 0.." +
-                             std::to_string(particle_count - 1));
+                             std::to_string(particle_count - 1) +
+                             (wall_allowed ? " (and -1 is a wall)" : ""));
             return false;
         }
         out = static_cast<int>(id);
         return true;
     };
+    // partner and wall, where the header has them, must say what j says.
+    const auto check_partner_and_wall = [&](const CsvRecord& row, bool wall) {
+        bool ok = true;
+        if (partner_column != std::string::npos) {
+            const std::string_view partner = trim_field(row.fields[partner_column]);
+            if (partner != "particle" && partner != "wall") {
+                problems.add(
+                    row.line, partner_column + 1,
+                    "column 'partner': " + quoted(partner) + " is neither `particle` nor `wall`");
+                ok = false;
+            } else if ((partner == "wall") != wall) {
+                problems.add(row.line, partner_column + 1,
+                             "column 'partner': " + quoted(partner) +
+                                 " but j = " + quoted(trim_field(row.fields[position[c_j]])) +
+                                 " is " + (wall ? "a wall" : "a particle"));
+                ok = false;
+            }
+        }
+        if (wall_column != std::string::npos) {
+            const std::string_view name = trim_field(row.fields[wall_column]);
+            if (wall && !is_wall_name(name)) {
+                problems.add(row.line, wall_column + 1,
+                             "column 'wall': " + quoted(name) +
+                                 " names no wall (one of floor, x0, x1, y0, y1, tube, "
+                                 "mesh:<triangle index>)");
+                ok = false;
+            } else if (!wall && !name.empty()) {
+                problems.add(row.line, wall_column + 1,
+                             "column 'wall': " + quoted(name) +
+                                 " in a particle-particle row (it is empty there)");
+                ok = false;
+            }
+        }
+        return ok;
+    };
     for (const CsvRecord& row : table.rows) {
         analysis::ContactRecord c;
         bool ok = read_particle(row, c_i, "i", false, c.i);
-        ok = read_particle(row, c_j, "j", true, c.j) && ok;
+        const bool j_ok = read_particle(row, c_j, "j", true, c.j);
+        ok = j_ok && ok;
+        if (j_ok) ok = check_partner_and_wall(row, c.j == analysis::wall_id) && ok;
         if (ok && c.i == c.j) {
             problems.add(
                 row.line, position[c_j] + 1,

@@ -46,9 +46,12 @@ struct RunData {
 RunPacking read_packing_csv(const std::filesystem::path& path);
 
 // contacts.csv: header naming at least i,j,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz.
-// i and j are ids in [0, particle_count), j may be `wall`; the scenario a DESIGN.md label
-// (`none` included). Throws RunReadError as read_packing_csv does, and for ids out of range,
-// i == j, and unknown scenario labels.
+// i and j are ids in [0, particle_count); j = -1 is a wall, and so is j = `wall`, the older form
+// (no partner or wall columns). Optional columns of the current form, checked where present:
+// partner (`particle` or `wall`, as j says) and wall (a DESIGN.md wall name in a wall row, empty in
+// a particle row). The scenario is a DESIGN.md label (`none` included). Throws RunReadError as
+// read_packing_csv does, and for ids out of range, i == j, partner or wall at odds with j, and
+// unknown scenario labels. The wall's name is checked, not kept: every wall is analysis::wall_id.
 std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::path& path,
                                                        std::size_t particle_count);
 
