@@ -156,10 +156,14 @@ int main(int argc, char** argv) {
             check_jumps(sim, previous, now, sim.step_count());
             previous = std::move(now);
         }
-        if (std::getenv("CHECK") && sim.step_count() % 50 == 0) {
+        const long long check_from = std::getenv("CHECK_FROM") ? std::atoll(std::getenv("CHECK_FROM")) : 0;
+        const long long check_to = std::getenv("CHECK_TO") ? std::atoll(std::getenv("CHECK_TO")) : -1;
+        const bool check_now = (std::getenv("CHECK") && sim.step_count() % 50 == 0) ||
+                               (sim.step_count() >= check_from && sim.step_count() <= check_to);
+        if (check_now) {
             static long checked = 0, missed = 0; static double worst = 0;
             check_contacts(sim, settings.flat_smoothing, checked, missed, worst);
-            if (sim.step_count() % 1000 == 0) std::printf("check: %ld contacts, %ld with a lower minimum (worst %.3e of D)\n", checked, missed, worst);
+            if (sim.step_count() % 1000 == 0 || check_to >= 0) std::printf("check: %ld contacts, %ld with a lower minimum (worst %.3e of D)\n", checked, missed, worst);
         }
         if (trace) {
             double k, p, u;

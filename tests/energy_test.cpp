@@ -138,20 +138,23 @@ double pour_drift(double aspect_ratio, int seed, double time_step) {
     return 100.0 * (total_energy(s) - start) / potential;
 }
 
-double median_of_three(double a, double b, double c) {
-    return std::max(std::min(a, b), std::min(std::max(a, b), c));
-}
-
 // Before the energy-consistent contact this pour gained 42 % (L/D 1) and 49 % (L/D 0.25) of its
-// potential energy by 0.35 s. What remains is mostly where the depth's minimiser moves from one
-// local minimum of the directional overlap to another (a kink of the potential, crossed with an
-// O(dt) error; docs/contact_point.md): hence bounds on each seed and on the median.
+// potential energy by 0.35 s. Now it stays within 1.5 % at the automatic step for every seed
+// and within 0.5 % at half of it (measured here 0.26 / 0.17 / 0.79 % and 0.31 / 0.22 / 0.02 % at
+// L/D 1). It does not fall 4-fold with the step as single collisions do
+// (SingleCollisionsErrIsSecondOrderInTheStep): where the minimiser moves between two minima of
+// the directional overlap the potential is continuous but has a concave kink, which velocity
+// Verlet crosses with an O(dt) error of either sign, and a pour crosses many
+// (docs/contact_point.md, "What is not yet smooth").
 TEST(EnergyConservation, UndampedPoursKeepTheirEnergy) {
     for (const double aspect_ratio : {1.0, 0.25}) {
-        std::vector<double> drift;
-        for (const int seed : {21, 22, 23}) drift.push_back(std::fabs(pour_drift(aspect_ratio, seed, 0.0)));
-        for (const double d : drift) EXPECT_LT(d, 1.5) << aspect_ratio;
-        EXPECT_LT(median_of_three(drift[0], drift[1], drift[2]), 0.5) << aspect_ratio;
+        const double dt = choose_time_step(pour_config(aspect_ratio, 21, 0.0)).time_step;
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_LT(std::fabs(pour_drift(aspect_ratio, 21 + k, dt)), 1.5)
+                << "L/D " << aspect_ratio << " seed " << 21 + k;
+            EXPECT_LT(std::fabs(pour_drift(aspect_ratio, 21 + k, 0.5 * dt)), 0.5)
+                << "L/D " << aspect_ratio << " seed " << 21 + k;
+        }
     }
 }
 

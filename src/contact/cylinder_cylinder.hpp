@@ -64,7 +64,8 @@ inline constexpr double hint_margin_fraction = 1e-9;
 CYLPACK_HD ContactGeometry collide_with_axes(const Cylinder& cylinder_i, Vec3 centre_i,
                                              Vec3 unit_axis_i, const Cylinder& cylinder_j,
                                              Vec3 centre_j, Vec3 unit_axis_j,
-                                             SeparationHint& hint, bool with_point = true) {
+                                             SeparationHint& hint, bool with_point = true,
+                                             detail::NearMinima* near_minima = nullptr) {
     using namespace detail;
     const Vec3 offset = centre_j - centre_i;
     const double reach = bounding_radius(cylinder_i) + bounding_radius(cylinder_j);
@@ -81,6 +82,7 @@ CYLPACK_HD ContactGeometry collide_with_axes(const Cylinder& cylinder_i, Vec3 ce
         hint = {};
     }
     BestDirection best;
+    best.near_minima = near_minima;
 
     // (a), (b): closed-form candidates, cheapest first, also the fast rejection of most
     // separated pairs whose bounding spheres overlap.
@@ -106,13 +108,13 @@ CYLPACK_HD ContactGeometry collide_with_axes(const Cylinder& cylinder_i, Vec3 ce
     // other body's projection (min f >= R_b, so only for overlaps deeper than R_b) does the
     // sampled search run.
     if (band_circle_lower_bound(pair, axis_i, cylinder_i.radius, axis_j, cylinder_j) <
-            best.value - pair.tie_margin &&
+            best.prune_level() - pair.tie_margin &&
         !solve_band_circle(pair, axis_i, axis_j, cylinder_j, best) &&
         cylinder_i.radius < best.value - pair.tie_margin)
         search_band_circle(pair, axis_i, cylinder_i.radius, axis_j, cylinder_j, best);
     if (best.separated) return separated(best, hint);
     if (band_circle_lower_bound(pair, axis_j, cylinder_j.radius, axis_i, cylinder_i) <
-            best.value - pair.tie_margin &&
+            best.prune_level() - pair.tie_margin &&
         !solve_band_circle(pair, axis_j, axis_i, cylinder_i, best) &&
         cylinder_j.radius < best.value - pair.tie_margin)
         search_band_circle(pair, axis_j, cylinder_j.radius, axis_i, cylinder_i, best);
@@ -136,12 +138,12 @@ CYLPACK_HD ContactGeometry collide_with_axes(const Cylinder& cylinder_i, Vec3 ce
     for (int side_i = 0; side_i < 2; ++side_i) {
         const double sigma_i = side_i == 0 ? facing_i : -facing_i;
         if (!rim_plane_reached(0.5 * cylinder_i.length, sigma_i, axis_i, offset,
-                               extent_j_along_i + best.value))
+                               extent_j_along_i + best.prune_level()))
             continue;
         for (int side_j = 0; side_j < 2; ++side_j) {
             const double sigma_j = side_j == 0 ? facing_j : -facing_j;
             if (!rim_plane_reached(0.5 * cylinder_j.length, sigma_j, axis_j, -offset,
-                                   extent_i_along_j + best.value))
+                                   extent_i_along_j + best.prune_level()))
                 continue;
             const Vec3 rim_i = (sigma_i * 0.5 * cylinder_i.length) * axis_i;
             const Vec3 rim_j = offset + (sigma_j * 0.5 * cylinder_j.length) * axis_j;
@@ -150,7 +152,7 @@ CYLPACK_HD ContactGeometry collide_with_axes(const Cylinder& cylinder_i, Vec3 ce
                 witness_value = best.value;
                 overlap_proven = overlap_witness(pair, best.normal);
             }
-            const double within = best.value + pair.tie_margin;
+            const double within = best.prune_level() + pair.tie_margin;
             if (overlap_proven &&
                 !(rim_crossing_possible(rim_i, axis_i, cylinder_i.radius, rim_j, axis_j,
                                         cylinder_j.radius, sigma_j, within) &&

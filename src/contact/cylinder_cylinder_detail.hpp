@@ -58,12 +58,59 @@ struct SeparationHint {
     float x = 0.0f, y = 0.0f, z = 0.0f;
 };
 
+// Directions where f came within a margin of its lowest value, one per cluster (the lowest of
+// directions within cluster_cosine of each other): the starts from which the energy-consistent
+// contact looks for the lowest minimum of its smoothed overlap (contact/smoothed_contact.hpp).
+struct NearMinima {
+    static constexpr int capacity = 8;
+    static constexpr double cluster_cosine = 0.9995;  // 1.8 degrees
+    double fraction = 0.0;  // record f <= lowest + fraction * max(lowest, 0)
+    int count = 0;
+    Vec3 normal[capacity];
+    double value[capacity];
+
+    CYLPACK_HD double level(double lowest) const {
+        return lowest + fraction * (lowest > 0.0 ? lowest : 0.0);
+    }
+    CYLPACK_HD void record(Vec3 n, double f, double lowest) {
+        if (!(f <= level(lowest))) return;
+        for (int k = 0; k < count; ++k) {
+            if (dot(normal[k], n) >= cluster_cosine) {
+                if (f < value[k]) {
+                    normal[k] = n;
+                    value[k] = f;
+                }
+                return;
+            }
+        }
+        int slot = count;
+        if (count == capacity) {  // replace the highest, if this is lower
+            slot = 0;
+            for (int k = 1; k < count; ++k)
+                if (value[k] > value[slot]) slot = k;
+            if (!(f < value[slot])) return;
+        } else {
+            ++count;
+        }
+        normal[slot] = n;
+        value[slot] = f;
+    }
+};
+
 // The lowest directional overlap found so far and its normal (oriented so that n.d >= 0).
+// With near_minima set, the searches also keep the directions within its margin, and prune only
+// what cannot come within it (the lowest value and normal are the same either way).
 struct BestDirection {
     double value = HUGE_VAL;
     Vec3 normal{};
     bool separated = false;  // some f < 0 was seen: a proof of separation
     Vec3 separating{};       // the first direction with f < 0
+    NearMinima* near_minima = nullptr;
+
+    // The level above which a region of directions can be skipped.
+    CYLPACK_HD double prune_level() const {
+        return near_minima ? near_minima->level(value) : value;
+    }
 };
 
 CYLPACK_HD double directional_overlap(const PairFrame& pair, Vec3 n) {
@@ -84,6 +131,7 @@ CYLPACK_HD double consider(const PairFrame& pair, Vec3 n, BestDirection& best) {
         best.value = value;
         best.normal = n;
     }
+    if (best.near_minima) best.near_minima->record(n, value, best.value);
     return value;
 }
 
@@ -522,7 +570,7 @@ CYLPACK_HD void search_rim_branch(const PairFrame& pair, const RimPairCircles& c
             const Interval interval = stack[--top];
             const RimSample &lo = samples[interval.lo], &hi = samples[interval.hi];
             const double h = hi.theta - lo.theta;
-            const double limit = greater(best.value > 0.0 ? best.value : 0.0, floor_limit) +
+            const double limit = greater(best.value > 0.0 ? best.prune_level() : 0.0, floor_limit) +
                                  1e-12 * scale;
             if (0.5 * (lo.distance + hi.distance - r_a * h) > limit) continue;
             const bool sign_change = (lo.slope <= 0.0 && hi.slope >= 0.0) ||
@@ -600,7 +648,7 @@ CYLPACK_HD void search_rim_pair(const PairFrame& pair, double sigma_i, double si
     orthonormal_basis(i_smaller ? pair.axis_i : pair.axis_j, circles.u, circles.v);
     search_rim_branch(pair, circles, best, overlap_proven);
     if (best.separated) return;
-    if (best.value >= circles.radius_b) {  // the far branch keeps P_a at least R_b from P_b
+    if (best.prune_level() >= circles.radius_b) {  // the far branch keeps P_a at least R_b from P_b
         circles.branch = -1.0;
         search_rim_branch(pair, circles, best, overlap_proven);
     }

@@ -180,35 +180,58 @@ CYLPACK_HD ContactGeometry smoothed_collide_with_axes(const Cylinder& ci, Vec3 x
     const Vec3 offset = xj - xi;
     const double reach = bounding_radius(ci) + bounding_radius(cj);
     if (norm_squared(offset) > reach * reach) return {};
-    ContactGeometry result = collide_with_axes(ci, xi, ai, cj, xj, aj, hint, false);
+    // The bodies grow by at most kappa D / 2 together and D <= delta / (1 - kappa / 2), so only
+    // minima of f within kappa / (2 - kappa) of collide's depth can hold a lower f_s.
+    detail::NearMinima near;
+    near.fraction = kappa / (2.0 - kappa);
+    ContactGeometry result = collide_with_axes(ci, xi, ai, cj, xj, aj, hint, false, &near);
     if (!result.touching) return result;
     double depth = result.overlap;
     DepthSmoothing di = depth_smoothing(ci, depth, kappa), dj = depth_smoothing(cj, depth, kappa);
     Vec3 n = result.normal;
     SmoothedOverlap at = smoothed_overlap(ci, ai, cj, aj, offset, n, di.smoothing, dj.smoothing);
-    if (!in_flat_cone(at.support_i) && !in_flat_cone(at.support_j)) {
-        // Rim on rim: the exact depth is the fixed point, the force the Hertz force.
+    const double size = ci.radius + cj.radius + ci.length + cj.length;
+    // Other basins: the clusters of near-minimal f other than collide's own.
+    Vec3 starts[detail::NearMinima::capacity];
+    int start_count = 0;
+    for (int k = 0; k < near.count; ++k)
+        if (near.value[k] <= near.level(depth) && dot(near.normal[k], n) < detail::NearMinima::cluster_cosine)
+            starts[start_count++] = near.normal[k];
+    if (start_count == 0 && !in_flat_cone(at.support_i) && !in_flat_cone(at.support_j)) {
+        // Rim on rim and alone: the exact depth is the fixed point, the force the Hertz force.
         result.point = xi + 0.5 * (at.support_i.point + offset + at.support_j.point);
         return result;
     }
-    // Newton in n and in D together, from collide's minimiser; the angles follow D. (Where
-    // another local minimum of f lies within the cones' growth of this one, the lower f_s may be
-    // there: docs/contact_point.md, "What is not yet continuous".)
-    const double size = ci.radius + cj.radius + ci.length + cj.length;
+    // Newton in n and in D together; the angles follow D. Then the other basins at the final
+    // angles: where one is lower, the same from there (once), so that where two minima trade
+    // places the depth is the lower of the two and stays continuous.
     double factor = 1.0;
-    for (int iteration = 0; iteration < 60; ++iteration) {
-        const bool aligned = norm(reject(at.gradient, n)) <= 1e-13 * size;
-        const bool moved = !aligned && newton_update(ci, ai, cj, aj, offset, di.smoothing,
-                                                     dj.smoothing, size, n, at);
-        const double slope = extent_depth_derivative(ci, at.support_i, di) +
-                             extent_depth_derivative(cj, at.support_j, dj);
-        factor = 1.0 / (1.0 - slope);
-        const double change = (at.value - depth) * factor;
-        depth += change;
-        if (!moved && std::fabs(change) <= 1e-15 * size) break;
-        di = depth_smoothing(ci, depth, kappa);
-        dj = depth_smoothing(cj, depth, kappa);
-        at = smoothed_overlap(ci, ai, cj, aj, offset, n, di.smoothing, dj.smoothing);
+    for (int pass = 0; pass < 2; ++pass) {
+        for (int iteration = 0; iteration < 60; ++iteration) {
+            const bool aligned = norm(reject(at.gradient, n)) <= 1e-13 * size;
+            const bool moved = !aligned && newton_update(ci, ai, cj, aj, offset, di.smoothing,
+                                                         dj.smoothing, size, n, at);
+            const double slope = extent_depth_derivative(ci, at.support_i, di) +
+                                 extent_depth_derivative(cj, at.support_j, dj);
+            factor = 1.0 / (1.0 - slope);
+            const double change = (at.value - depth) * factor;
+            depth += change;
+            if (!moved && std::fabs(change) <= 1e-15 * size) break;
+            di = depth_smoothing(ci, depth, kappa);
+            dj = depth_smoothing(cj, depth, kappa);
+            at = smoothed_overlap(ci, ai, cj, aj, offset, n, di.smoothing, dj.smoothing);
+        }
+        bool switched = false;
+        for (int k = 0; k < start_count && pass == 0; ++k) {
+            const SmoothedMinimum other = minimise_smoothed_overlap(ci, ai, cj, aj, offset, starts[k],
+                                                                    di.smoothing, dj.smoothing);
+            if (other.depth < at.value - 1e-15 * size) {
+                n = other.normal;
+                at = smoothed_overlap(ci, ai, cj, aj, offset, n, di.smoothing, dj.smoothing);
+                switched = true;
+            }
+        }
+        if (!switched) break;
     }
     if (!(at.value > 0.0)) return {};
     result.overlap = at.value;
