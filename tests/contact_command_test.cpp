@@ -308,4 +308,42 @@ TEST_F(ContactCommand, HelpExplainsTheContract) {
     }
 }
 
+// --flat-smoothing: the energy-consistent contact. For the coaxial stack the two domes' tops meet
+// on the axis: D = delta + 2 R tan(eps / 2) with eps = kappa D / (2R), and the force factor is
+// 1 / (1 - kappa / (1 + cos eps)) (two domes, each growing at kappa / (2 (1 + cos eps)) per unit
+// of D; docs/contact_point.md), solved here by iteration.
+TEST_F(ContactCommand, FlatSmoothingGivesTheDomesFixedPointAndItsForceFactor) {
+    write_text(path("in.csv"), input_header + "\n" + stacked_row + "\n" + separated_row + "\n");
+    const CommandResult run = cylpack("contact --input '" + path("in.csv").string() +
+                                      "' --output - --flat-smoothing 1");
+    ASSERT_EQ(run.status, 0) << run.err;
+    const auto lines = lines_of(run.out);
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_EQ(lines[0], output_header + ",force_factor");
+    const auto f = cylpack::io::parse_csv(lines[0] + "\n" + lines[1] + "\n").rows.at(0).fields;
+    ASSERT_EQ(f.size(), 11u);
+    const double radius = 0.005, delta = 1e-4;
+    double depth = delta;
+    for (int k = 0; k < 100; ++k) depth = delta + 2.0 * radius * std::tan(0.5 * depth / (2.0 * radius));
+    const double eps = depth / (2.0 * radius);
+    EXPECT_NEAR(number(f[2]), depth, 1e-12);
+    EXPECT_NEAR(number(f[5]), 1.0, 1e-12);
+    EXPECT_NEAR(number(f[8]), 0.00495, 1e-12);
+    EXPECT_EQ(f[9], "face-face");
+    EXPECT_NEAR(number(f[10]), 1.0 / (1.0 - 1.0 / (1.0 + std::cos(eps))), 1e-9);
+    EXPECT_EQ(lines[2], "gap,0,0,0,0,0,0,0,0,none,1");
+}
+
+// Every usage error exits with 2 (DESIGN.md), whichever option CLI11 refuses.
+TEST_F(ContactCommand, UsageErrorsExitWithTwo) {
+    write_text(path("in.csv"), input_header + "\n" + stacked_row + "\n");
+    const CommandResult range = cylpack("contact --input '" + path("in.csv").string() +
+                                        "' --output - --flat-smoothing 2");
+    EXPECT_EQ(range.status, 2);
+    EXPECT_NE(range.err.find("--flat-smoothing"), std::string::npos) << range.err;
+    EXPECT_EQ(cylpack("contact --output -").status, 2);
+    EXPECT_EQ(cylpack("pour --threads many").status, 2);
+    EXPECT_EQ(cylpack("contact --help").status, 0);
+}
+
 }  // namespace

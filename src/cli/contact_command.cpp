@@ -20,6 +20,7 @@
 
 #include "cli/commands.hpp"
 #include "contact/cylinder_cylinder.hpp"
+#include "contact/smoothed_contact.hpp"
 #include "io/csv.hpp"
 
 namespace cylpack::cli {
@@ -206,7 +207,8 @@ bool read_pair(const io::CsvRecord& row, const std::array<std::size_t, input_col
     return ok;
 }
 
-std::string result_record(const Pair& pair, const ContactGeometry& contact) {
+// with_factor: the energy-consistent contact's row, which ends with its force factor.
+std::string result_record(const Pair& pair, const ContactGeometry& contact, bool with_factor) {
     std::vector<std::string> fields{pair.id};
     if (contact.touching) {
         fields.insert(
@@ -218,6 +220,7 @@ std::string result_record(const Pair& pair, const ContactGeometry& contact) {
     } else {
         fields.insert(fields.end(), {"0", "0", "0", "0", "0", "0", "0", "0", "none"});
     }
+    if (with_factor) fields.push_back(contact.touching ? io::format_number(contact.force_factor) : "1");
     std::ostringstream out;
     io::write_csv_record(out, fields);
     return out.str();
@@ -252,7 +255,7 @@ bool write_atomically(const std::string& path, const std::string& content, std::
     return true;
 }
 
-int run_contact(const std::string& input, const std::string& output) {
+int run_contact(const std::string& input, const std::string& output, double flat_smoothing) {
     const std::string source = input == "-" ? "<stdin>" : input;
     io::CsvTable table;
     try {
@@ -286,10 +289,15 @@ int run_contact(const std::string& input, const std::string& output) {
         return 2;
     }
 
-    std::string content = std::string(output_header) + "\n";
+    const bool model = flat_smoothing > 0.0;
+    std::string content = std::string(output_header) + (model ? ",force_factor\n" : "\n");
     for (const Pair& pair : pairs) {
         content += result_record(
-            pair, collide(pair.cylinder_i, pair.pose_i, pair.cylinder_j, pair.pose_j));
+            pair,
+            model ? smoothed_collide(pair.cylinder_i, pair.pose_i, pair.cylinder_j, pair.pose_j,
+                                     flat_smoothing)
+                  : collide(pair.cylinder_i, pair.pose_i, pair.cylinder_j, pair.pose_j),
+            model);
     }
 
     if (output == "-") {
@@ -320,8 +328,18 @@ void add_contact_command(CLI::App& app, int& exit_code) {
         ->required();
     command->add_option("-o,--output", *output, "CSV file of results (\"-\": standard output)")
         ->required();
+    auto flat_smoothing = std::make_shared<double>(0.0);
+    command
+        ->add_option("--flat-smoothing", *flat_smoothing,
+                     "kappa of the energy-consistent contact (material.flat_smoothing, "
+                     "docs/contact_point.md): overlap, normal and point of the smoothed bodies and "
+                     "a last column force_factor; 0 (default) = the exact minimum translation and "
+                     "the contact-section point")
+        ->check(CLI::Range(0.0, 1.0));
     command->footer(std::string(help_footer));
-    command->callback([&exit_code, input, output] { exit_code = run_contact(*input, *output); });
+    command->callback([&exit_code, input, output, flat_smoothing] {
+        exit_code = run_contact(*input, *output, *flat_smoothing);
+    });
 }
 
 }  // namespace cylpack::cli

@@ -20,6 +20,11 @@ int main(int argc, char** argv) {
     cylpack::cli::add_analyze_command(app, exit_code);
     cylpack::cli::add_report_command(app, exit_code);
     cylpack::cli::add_sweep_command(app, exit_code);
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& error) {
+        // CLI11 prints the message (or the help); every usage error exits with 2 (DESIGN.md).
+        return app.exit(error) == 0 ? 0 : 2;
+    }
     return exit_code;
 }
