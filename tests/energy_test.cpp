@@ -158,6 +158,54 @@ TEST(EnergyConservation, UndampedPoursKeepTheirEnergy) {
     }
 }
 
+// One cylinder (L/D 1) dropped from 0.1 m on the floor at a random orientation and spin,
+// undamped and frictionless, bouncing, rocking and rolling for 1 s: its energy drift, over six
+// seeds, falls with the step as velocity Verlet's O(dt^2) does (measured medians 0.29 % at the
+// automatic step, 0.032 % at half of it; largest 0.67 %). Before the energy-consistent contact one seed in six
+// gained 11.7 %, at the kink where the deepest point jumped between rims.
+double bounce_drift(int seed, double time_step) {
+    Config config;
+    config.particles.count = 1;
+    config.box.width_x = config.box.width_y = 0.05;
+    config.box.height = 0.1;
+    config.material.normal_damping = config.material.tangential_damping = 0.0;
+    config.material.sliding_friction = config.material.rolling_friction = 0.0;
+    config.material.flat_smoothing = 1.0;
+    config.settling.local_damping = 0.0;
+    config.run.seed = seed;
+    config.run.threads = 1;
+    config.run.time_step = time_step;
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.kinetic_energy_threshold = 0.0;
+    Simulation s(settings);
+    s.insert_particles(config);
+    s.compute_forces();
+    const double potential = s.inertias()[0].mass * 9.81 * s.positions()[0].z;
+    const double start = total_energy(s);
+    int floor_steps = 0;
+    while (s.time() < 1.0) {
+        s.step();
+        floor_steps += s.wall_geometries()[0].touching ? 1 : 0;
+    }
+    EXPECT_GT(floor_steps, 40) << seed;  // several bounces of ~15 steps
+    return 100.0 * std::fabs(total_energy(s) - start) / potential;
+}
+
+TEST(EnergyConservation, BouncingCylinderDriftFallsWithTheStep) {
+    const double dt = choose_time_step(Config{}).time_step;
+    std::vector<double> coarse, fine;
+    for (int seed = 1; seed <= 6; ++seed) {
+        coarse.push_back(bounce_drift(seed, dt));
+        fine.push_back(bounce_drift(seed, 0.5 * dt));
+    }
+    std::sort(coarse.begin(), coarse.end());
+    std::sort(fine.begin(), fine.end());
+    const double coarse_median = 0.5 * (coarse[2] + coarse[3]);
+    const double fine_median = 0.5 * (fine[2] + fine[3]);
+    EXPECT_LT(coarse.back(), 1.5);
+    EXPECT_GT(coarse_median / fine_median, 3.0) << coarse_median << " " << fine_median;
+}
+
 // Damped beds of disks, L/D = 1 and rods come to rest by the default criterion, with and without
 // local damping.
 void expect_settles(double aspect_ratio, double local_damping) {
