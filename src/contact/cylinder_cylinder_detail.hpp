@@ -910,8 +910,9 @@ CYLPACK_HD double segment_area(double r, double h) {
 }
 
 // Face-face: centroid of the lens where the face disks overlap (radii r_i at 0 and r_j at distance
-// e along the line of centres), as its distance from i's centre. The two circular segments have
-// equal first moments about the chord line, so the centroid is at e A_j / (A_i + A_j).
+// e along the line of centres), as its distance from i's centre. Each circular segment has the
+// first moment (2/3) c^3 about its own disk's centre (c the half-chord), so about i's centre the
+// lens has (2/3) c^3 + (e A_j - (2/3) c^3) = e A_j: the centroid is at e A_j / (A_i + A_j).
 CYLPACK_HD double lens_centroid_offset(double r_i, double r_j, double e) {
     if (e <= std::fabs(r_i - r_j)) return r_i <= r_j ? 0.0 : e;  // smaller disk lies inside
     if (e >= r_i + r_j) return 0.5 * e;                            // no lens: gap midpoint
