@@ -72,7 +72,7 @@ RARE_LIMIT = 0.03
 TOLERANCE_STDS = 4.0
 # The scale the tolerance is a multiple of. A scenario fraction among the slab's ~500 contacts
 # scatters from seed to seed by about its counting noise, sqrt(p (1 - p) / N) with N the mean
-# number of slab contacts (over seeds 1-40 each fraction's std is 0.8 to 1.1 times it), and the
+# number of slab contacts (over seeds 1-40 each fraction's std is 0.76 to 1.09 times it), and the
 # std of ten seeds can fall well below that by chance: seeds 1-10 give edge-edge 0.0063, 0.62 of
 # its 0.0103, and 2 of seeds 11-40 lie beyond 4 x 0.0063 (seed 11 at 6.1; measured with
 # `--seeds 11-40 --out /tmp/seeds11-40.json`). So a fraction's scale is the larger of the two.
