@@ -158,6 +158,76 @@ TEST(EnergyConservation, UndampedPoursKeepTheirEnergy) {
     }
 }
 
+// With the contact damping on (Table 2: mu_n = mu_t = 0.3, friction on) the same pour may only
+// lose energy: the total never rises above its start by more than the undamped pours' band at
+// this step (1.5 % of the starting potential energy), checked at every step.
+TEST(EnergyConservation, DampedPourNeverGainsBeyondTheUndampedBand) {
+    Config config = pour_config(1.0, 21, 0.0);
+    config.material = MaterialConfig{};
+    config.material.flat_smoothing = 1.0;
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.kinetic_energy_threshold = 0.0;
+    Simulation s(settings);
+    s.insert_particles(config);
+    s.compute_forces();
+    double potential = 0.0;
+    for (std::size_t p = 0; p < s.size(); ++p)
+        potential += s.inertias()[p].mass * 9.81 * s.positions()[p].z;
+    const double start = total_energy(s);
+    double highest = -HUGE_VAL;
+    while (s.time() < 0.35) {
+        s.step();
+        highest = std::max(highest, 100.0 * (total_energy(s) - start) / potential);
+    }
+    EXPECT_LT(highest, 1.5);
+    EXPECT_LT(100.0 * (total_energy(s) - start) / potential, -50.0);  // the damping did act
+}
+
+// A dense cluster without gravity or floor: 36 cylinders of L/D 0.5 or 2 inserted at random in a
+// 40 mm periodic cell 70 mm high (25 % solid, near random insertion's limit) with speeds up to
+// 1 m/s, undamped and frictionless, for 0.2 s (> 100 collision times; the cluster spreads, so
+// ~4,000 contact-steps): the total energy drifts by less than 0.5 % of the
+// initial kinetic energy, and falls more than 3-fold at half the step (measured 0.038 -> 0.0003 %
+// at L/D 0.5, 0.18 -> 0.008 % at L/D 2).
+double cluster_drift(double aspect_ratio, double step_fraction) {
+    Config config;
+    config.particles.count = 36;
+    config.particles.aspect_ratio = aspect_ratio;
+    config.box.width_x = config.box.width_y = 0.04;
+    config.box.height = 0.07;
+    config.insertion.initial_speed = 1.0;
+    config.material.normal_damping = config.material.tangential_damping = 0.0;
+    config.material.sliding_friction = config.material.rolling_friction = 0.0;
+    config.material.flat_smoothing = 1.0;
+    config.settling.local_damping = 0.0;
+    config.run.threads = 1;
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.time_step *= step_fraction;
+    settings.kinetic_energy_threshold = 0.0;
+    settings.gravity = {};
+    settings.floor = false;
+    Simulation s(settings);
+    s.insert_particles(config);
+    s.compute_forces();
+    const double start = total_energy(s);
+    std::int64_t contact_steps = 0;
+    while (s.time() < 0.2) {
+        s.step();
+        contact_steps += static_cast<std::int64_t>(s.pair_contacts().size());
+    }
+    EXPECT_GT(contact_steps, 3000 / step_fraction);
+    return 100.0 * std::fabs(total_energy(s) - start) / start;
+}
+
+TEST(EnergyConservation, DenseClusterKeepsItsEnergy) {
+    for (const double aspect_ratio : {0.5, 2.0}) {
+        const double coarse = cluster_drift(aspect_ratio, 1.0);
+        const double fine = cluster_drift(aspect_ratio, 0.5);
+        EXPECT_LT(coarse, 0.5) << aspect_ratio;
+        EXPECT_GT(coarse / fine, 3.0) << aspect_ratio << ": " << coarse << " " << fine;
+    }
+}
+
 // One cylinder (L/D 1) dropped from 0.1 m on the floor at a random orientation and spin,
 // undamped and frictionless, bouncing, rocking and rolling for 1 s: its energy drift, over six
 // seeds, falls with the step as velocity Verlet's O(dt^2) does (measured medians 0.29 % at the
