@@ -101,7 +101,8 @@ TEST(Drop, EdgeDownReboundsWithTheEffectiveMassAtTheRim) {
         const double speed = 0.01;  // slow: the arm turns by ~1e-3 rad during the contact
         const Drop d = drop(q, 1e-5, speed);
         const Vec3 n{0, 0, 1};
-        // I^-1 in the world frame: rotate into the body, divide by the principal moments, rotate back.
+        // I^-1 in the world frame: rotate into the body, divide by the principal moments, rotate
+        // back.
         const auto inverse_inertia = [&](Vec3 v) {
             const Vec3 b = rotate_inverse(q, v);
             return rotate(q, Vec3{b.x / inertia.x, b.y / inertia.y, b.z / inertia.z});
@@ -113,7 +114,8 @@ TEST(Drop, EdgeDownReboundsWithTheEffectiveMassAtTheRim) {
         const Vec3 contact_velocity_after = d.velocity_after + cross(d.spin_after, d.arm);
         EXPECT_NEAR(contact_velocity_after.z / speed, e_rim, 0.02 * e_rim) << tilt;
         EXPECT_LT(e_rim, e);
-        EXPECT_NEAR(d.velocity_after.z - d.velocity_before.z, impulse / mass, 0.02 * impulse / mass) << tilt;
+        EXPECT_NEAR(d.velocity_after.z - d.velocity_before.z, impulse / mass, 0.02 * impulse / mass)
+            << tilt;
         const Vec3 spin = inverse_inertia(impulse * r_cross_n);
         EXPECT_NEAR(norm(d.spin_after - spin), 0.0, 0.02 * norm(spin)) << tilt;
     }
@@ -153,10 +155,13 @@ void expect_rest_height(const Quat& orientation, bool face_down) {
         mass * 9.81, effective_youngs_modulus(settings.material), shape.radius, 1.0,
         face_down ? 2.0 * shape.radius : shape.length);
     EXPECT_NEAR(s.positions()[0].z, centre_height - delta, 1e-3 * delta);
-    EXPECT_EQ(s.wall_geometries()[0].scenario, face_down ? Scenario::face_plane : Scenario::band_plane);
+    EXPECT_EQ(s.wall_geometries()[0].scenario,
+              face_down ? Scenario::face_plane : Scenario::band_plane);
 }
 
-TEST(Rest, FaceDownRestsAtTheDomesFixedPoint) { expect_rest_height(Quat{}, true); }
+TEST(Rest, FaceDownRestsAtTheDomesFixedPoint) {
+    expect_rest_height(Quat{}, true);
+}
 TEST(Rest, BandDownRestsAtTheBarrelsFixedPoint) {
     expect_rest_height(quat_from_axis_angle({1, 0, 0}, 0.5 * pi), false);
 }

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -22,20 +22,25 @@ namespace {
 // U = (8/15) E* sqrt(R*) D^(5/2) of the contact depth D, so U is that of D whatever c is.
 double total_energy(const Simulation& s) {
     const double e_star = effective_youngs_modulus(s.settings().material);
-    const auto hertz = [&](double r, double d) { return (8.0 / 15.0) * e_star * std::sqrt(r) * d * d * std::sqrt(d); };
+    const auto hertz = [&](double r, double d) {
+        return (8.0 / 15.0) * e_star * std::sqrt(r) * d * d * std::sqrt(d);
+    };
     double energy = 0.0;
     for (std::size_t p = 0; p < s.size(); ++p) {
         energy += 0.5 * s.inertias()[p].mass * dot(s.velocities()[p], s.velocities()[p]) +
                   0.5 * dot(s.angular_velocities()[p], s.angular_momenta()[p]) -
                   s.inertias()[p].mass * dot(s.settings().gravity, s.positions()[p]);
-        if (s.wall_geometries()[p].touching) energy += hertz(s.radii()[p], s.wall_geometries()[p].overlap);
+        if (s.wall_geometries()[p].touching)
+            energy += hertz(s.radii()[p], s.wall_geometries()[p].overlap);
     }
     for (const PairContact& c : s.pair_contacts())
         energy += hertz(effective_radius(s.radii()[c.i], s.radii()[c.j]), c.geometry.overlap);
     return energy;
 }
 
-Material conservative_material() { return {1e7, 0.3, 2500, 0.0, 0.0, 0.0, 0.0}; }
+Material conservative_material() {
+    return {1e7, 0.3, 2500, 0.0, 0.0, 0.0, 0.0};
+}
 
 // Free collisions of two L/D = 1 cylinders at 2 m/s, random orientations, spins and offsets: the
 // energy after the contact against before, for the automatic step of a 2 m pour and half of it.
@@ -73,14 +78,17 @@ double mean_collision_error(double time_step, int collisions) {
         const Vec3 wi = 30.0 * u(rng) * unit(), wj = 30.0 * u(rng) * unit();
         const Vec3 centre{0.5, 0.5, 0.5};
         s.add_particle(shape, {centre - 0.6 * reach * direction, qi}, 1.0 * direction, wi);
-        s.add_particle(shape, {centre + 0.6 * reach * direction + lateral, qj}, -1.0 * direction, wj);
+        s.add_particle(shape, {centre + 0.6 * reach * direction + lateral, qj}, -1.0 * direction,
+                       wj);
         s.compute_forces();
         const double before = total_energy(s);
         bool touched = false;
         for (int step = 0; step < 20000; ++step) {
             s.step();
-            if (!s.pair_contacts().empty()) touched = true;
-            else if (touched) break;
+            if (!s.pair_contacts().empty())
+                touched = true;
+            else if (touched)
+                break;
         }
         if (!touched) continue;
         sum += std::fabs(total_energy(s) - before) / before;
@@ -93,16 +101,18 @@ double mean_collision_error(double time_step, int collisions) {
 TEST(EnergyConservation, SingleCollisionsErrIsSecondOrderInTheStep) {
     const double coarse = mean_collision_error(8.65e-5, 120);
     const double fine = mean_collision_error(4.325e-5, 120);
-    EXPECT_LT(coarse, 5e-3);  // measured 2.2e-3
+    EXPECT_LT(coarse, 5e-3);                                 // measured 2.2e-3
     EXPECT_GT(coarse / fine, 3.0) << coarse << " " << fine;  // measured 4.8
 }
 
-Config pour_config(double aspect_ratio, int seed, double time_step) {
+// Undamped, frictionless, without local damping, with the energy-consistent contact, one thread.
+Config conservative_config(int count, double aspect_ratio, double width, double height, int seed,
+                           double time_step) {
     Config config;
-    config.particles.count = 150;
+    config.particles.count = count;
     config.particles.aspect_ratio = aspect_ratio;
-    config.box.width_x = config.box.width_y = 0.05;
-    config.box.height = 0.25;
+    config.box.width_x = config.box.width_y = width;
+    config.box.height = height;
     config.material.normal_damping = config.material.tangential_damping = 0.0;
     config.material.sliding_friction = config.material.rolling_friction = 0.0;
     config.material.flat_smoothing = 1.0;
@@ -111,6 +121,10 @@ Config pour_config(double aspect_ratio, int seed, double time_step) {
     config.run.threads = 1;
     config.run.time_step = time_step;
     return config;
+}
+
+Config pour_config(double aspect_ratio, int seed, double time_step) {
+    return conservative_config(150, aspect_ratio, 0.05, 0.25, seed, time_step);
 }
 
 // The drift of the total energy over a pour, in % of the starting potential energy above the
@@ -190,17 +204,8 @@ TEST(EnergyConservation, DampedPourNeverGainsBeyondTheUndampedBand) {
 // initial kinetic energy, and falls more than 3-fold at half the step (measured 0.038 -> 0.0003 %
 // at L/D 0.5, 0.18 -> 0.008 % at L/D 2).
 double cluster_drift(double aspect_ratio, double step_fraction) {
-    Config config;
-    config.particles.count = 36;
-    config.particles.aspect_ratio = aspect_ratio;
-    config.box.width_x = config.box.width_y = 0.04;
-    config.box.height = 0.07;
+    Config config = conservative_config(36, aspect_ratio, 0.04, 0.07, 1, 0.0);
     config.insertion.initial_speed = 1.0;
-    config.material.normal_damping = config.material.tangential_damping = 0.0;
-    config.material.sliding_friction = config.material.rolling_friction = 0.0;
-    config.material.flat_smoothing = 1.0;
-    config.settling.local_damping = 0.0;
-    config.run.threads = 1;
     SimulationSettings settings = simulation_settings(config, choose_time_step(config));
     settings.time_step *= step_fraction;
     settings.kinetic_energy_threshold = 0.0;
@@ -231,20 +236,10 @@ TEST(EnergyConservation, DenseClusterKeepsItsEnergy) {
 // One cylinder (L/D 1) dropped from 0.1 m on the floor at a random orientation and spin,
 // undamped and frictionless, bouncing, rocking and rolling for 1 s: its energy drift, over six
 // seeds, falls with the step as velocity Verlet's O(dt^2) does (measured medians 0.29 % at the
-// automatic step, 0.032 % at half of it; largest 0.67 %). Before the energy-consistent contact one seed in six
-// gained 11.7 %, at the kink where the deepest point jumped between rims.
+// automatic step, 0.032 % at half of it; largest 0.67 %). Before the energy-consistent contact
+// one seed in six gained 11.7 %, at the kink where the deepest point jumped between rims.
 double bounce_drift(int seed, double time_step) {
-    Config config;
-    config.particles.count = 1;
-    config.box.width_x = config.box.width_y = 0.05;
-    config.box.height = 0.1;
-    config.material.normal_damping = config.material.tangential_damping = 0.0;
-    config.material.sliding_friction = config.material.rolling_friction = 0.0;
-    config.material.flat_smoothing = 1.0;
-    config.settling.local_damping = 0.0;
-    config.run.seed = seed;
-    config.run.threads = 1;
-    config.run.time_step = time_step;
+    const Config config = conservative_config(1, 1.0, 0.05, 0.1, seed, time_step);
     SimulationSettings settings = simulation_settings(config, choose_time_step(config));
     settings.kinetic_energy_threshold = 0.0;
     Simulation s(settings);
@@ -292,9 +287,11 @@ void expect_settles(double aspect_ratio, double local_damping) {
     Simulation s(settings);
     s.insert_particles(config);
     const RunSummary summary = s.run();
-    EXPECT_EQ(summary.reason, StopReason::settled) << "L/D " << aspect_ratio << " local damping " << local_damping
-                                 << ": t = " << s.time() << " s, KE/(m g d_p) " << s.relative_kinetic_energy();
-    std::printf("L/D %.2f local damping %.1f: stopped at t = %.3f s\n", aspect_ratio, local_damping, s.time());
+    EXPECT_EQ(summary.reason, StopReason::settled)
+        << "L/D " << aspect_ratio << " local damping " << local_damping << ": t = " << s.time()
+        << " s, KE/(m g d_p) " << s.relative_kinetic_energy();
+    std::printf("L/D %.2f local damping %.1f: stopped at t = %.3f s\n", aspect_ratio, local_damping,
+                s.time());
 }
 
 TEST(EnergyConsistentRest, DampedBedsOfEveryShapeComeToRest) {

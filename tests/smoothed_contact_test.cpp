@@ -1,13 +1,14 @@
 // The energy-consistent contact (contact/smoothed_contact.hpp): the smoothed body's support
 // function against a sampled surface, the force and torque against finite differences of the
 // contact depth (the potential's gradient), and continuity where a face or band turns flat.
+#include "contact/smoothed_contact.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
 
-#include "contact/smoothed_contact.hpp"
 #include "geometry/smoothed_cylinder.hpp"
 
 namespace cylpack {
@@ -39,7 +40,8 @@ double sampled_support(const Cylinder& c, Vec3 a, Vec3 n, double face_angle, dou
             }
             // Barrel: height z from -L/2 to L/2, radius R - rho cos(eps) + sqrt(rho^2 - z^2).
             const double z = -half + c.length * m / 200.0;
-            const double r = c.radius - rho_band * std::cos(band_angle) + std::sqrt(rho_band * rho_band - z * z);
+            const double r =
+                c.radius - rho_band * std::cos(band_angle) + std::sqrt(rho_band * rho_band - z * z);
             best = std::fmax(best, dot(n, z * a + r * radial));
         }
     }
@@ -49,7 +51,8 @@ double sampled_support(const Cylinder& c, Vec3 a, Vec3 n, double face_angle, dou
 TEST(SmoothedCylinder, SupportMatchesTheSampledSurfaceAndTheCylinderOutsideTheCones) {
     std::mt19937_64 rng(3);
     std::normal_distribution<double> g(0.0, 1.0);
-    for (const Cylinder c : {Cylinder{0.005, 0.01}, Cylinder{0.009, 0.0028}, Cylinder{0.0028, 0.033}}) {
+    for (const Cylinder c :
+         {Cylinder{0.005, 0.01}, Cylinder{0.009, 0.0028}, Cylinder{0.0028, 0.033}}) {
         const double face_angle = 0.2, band_angle = 0.15;  // large, so that the domes show
         FlatSmoothing s{smoothing_angle(face_angle), smoothing_angle(band_angle)};
         const Vec3 a = normalized(Vec3{0.3, -0.2, 0.9});
@@ -80,18 +83,32 @@ struct NearFlatPair {
 
 std::vector<NearFlatPair> near_flat_pairs() {
     const Cylinder unit{0.005, 0.01}, disk{0.0094, 0.0028}, rod{0.0028, 0.033};
-    const auto tilt = [](Vec3 axis, double angle) { return quat_from_axis_angle(normalized(axis), angle); };
+    const auto tilt = [](Vec3 axis, double angle) {
+        return quat_from_axis_angle(normalized(axis), angle);
+    };
     const Quat lying = quat_from_axis_angle({1.0, 0.0, 0.0}, 0.5 * pi);
     std::vector<NearFlatPair> pairs;
     // A face on a face, tilted by less than the cone, offset sideways.
-    pairs.push_back({unit, unit, {{0, 0, 0}, Quat{}}, {{0.002, 0.001, 0.01 - 2e-5}, tilt({1, 0.3, 0}, 1e-3)}});
-    pairs.push_back({disk, unit, {{0, 0, 0}, tilt({0, 1, 0}, 5e-4)}, {{0.003, 0, 0.0064 - 3e-5}, Quat{}}});
+    pairs.push_back(
+        {unit, unit, {{0, 0, 0}, Quat{}}, {{0.002, 0.001, 0.01 - 2e-5}, tilt({1, 0.3, 0}, 1e-3)}});
+    pairs.push_back(
+        {disk, unit, {{0, 0, 0}, tilt({0, 1, 0}, 5e-4)}, {{0.003, 0, 0.0064 - 3e-5}, Quat{}}});
     // A rod lying on a face, and a rod beside a parallel rod.
-    pairs.push_back({disk, rod, {{0, 0, 0}, Quat{}}, {{0.001, 0.002, 0.0014 + 0.0028 - 2e-5}, tilt({1, 0.2, 0.1}, 0.5 * pi + 4e-4)}});
-    pairs.push_back({rod, rod, {{0, 0, 0}, lying}, {{0.0056 - 2e-5, 0.004, 1e-4}, tilt({0, 0, 1}, 3e-4) * lying}});
+    pairs.push_back(
+        {disk,
+         rod,
+         {{0, 0, 0}, Quat{}},
+         {{0.001, 0.002, 0.0014 + 0.0028 - 2e-5}, tilt({1, 0.2, 0.1}, 0.5 * pi + 4e-4)}});
+    pairs.push_back({rod,
+                     rod,
+                     {{0, 0, 0}, lying},
+                     {{0.0056 - 2e-5, 0.004, 1e-4}, tilt({0, 0, 1}, 3e-4) * lying}});
     // A face on a band and crossed rods (the band's barrel).
     pairs.push_back({unit, rod, {{0, 0, 0}, Quat{}}, {{0.001, 0, 0.005 + 0.0028 - 3e-5}, lying}});
-    pairs.push_back({rod, rod, {{0, 0, 0}, lying}, {{0.002, 0.001, 0.0056 - 3e-5}, tilt({0, 0, 1}, 1.2) * lying}});
+    pairs.push_back({rod,
+                     rod,
+                     {{0, 0, 0}, lying},
+                     {{0.002, 0.001, 0.0056 - 3e-5}, tilt({0, 0, 1}, 1.2) * lying}});
     return pairs;
 }
 
@@ -99,7 +116,8 @@ double depth_of(const NearFlatPair& p, Vec3 shift, Vec3 rotation) {
     Pose pj = p.pj;
     pj.position = pj.position + shift;
     const double angle = norm(rotation);
-    if (angle > 0.0) pj.orientation = normalized(quat_from_axis_angle(rotation / angle, angle) * pj.orientation);
+    if (angle > 0.0)
+        pj.orientation = normalized(quat_from_axis_angle(rotation / angle, angle) * pj.orientation);
     const ContactGeometry g = smoothed_collide(p.ci, p.pi, p.cj, pj, 1.0);
     return g.touching ? g.overlap : 0.0;
 }
@@ -117,7 +135,8 @@ TEST(SmoothedContact, ForceAndTorqueAreTheGradientOfTheDepth) {
         for (const Vec3 e : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}) {
             const double translation = (depth_of(p, h * e, {}) - depth_of(p, -h * e, {})) / (2 * h);
             EXPECT_NEAR(translation, -g.force_factor * dot(g.normal, e), 2e-5) << checked;
-            const double rotation = (depth_of(p, {}, angle * e) - depth_of(p, {}, -angle * e)) / (2 * angle);
+            const double rotation =
+                (depth_of(p, {}, angle * e) - depth_of(p, {}, -angle * e)) / (2 * angle);
             const double predicted = -g.force_factor * dot(e, cross(arm_j, g.normal));
             EXPECT_NEAR(rotation, predicted, 2e-5 * (p.cj.radius + p.cj.length)) << checked;
         }
@@ -140,16 +159,21 @@ TEST(SmoothedContact, FloorForceAndTorqueAreTheGradientOfTheDepth) {
             Pose p = pose;
             p.position = p.position + shift;
             const double angle = norm(rotation);
-            if (angle > 0.0) p.orientation = normalized(quat_from_axis_angle(rotation / angle, angle) * p.orientation);
+            if (angle > 0.0)
+                p.orientation =
+                    normalized(quat_from_axis_angle(rotation / angle, angle) * p.orientation);
             return smoothed_collide(c, p, floor, 1.0).overlap;
         };
         const Vec3 arm = g.point - pose.position;
         for (const Vec3 e : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}) {
             const double h = 1e-9, angle = 1e-7;
             // The wall takes the place of body j: dD / dx = force_factor n (n into the wall).
-            EXPECT_NEAR((depth(h * e, {}) - depth(-h * e, {})) / (2 * h), g.force_factor * dot(g.normal, e), 2e-5) << tilt;
+            EXPECT_NEAR((depth(h * e, {}) - depth(-h * e, {})) / (2 * h),
+                        g.force_factor * dot(g.normal, e), 2e-5)
+                << tilt;
             EXPECT_NEAR((depth({}, angle * e) - depth({}, -angle * e)) / (2 * angle),
-                        g.force_factor * dot(e, cross(arm, g.normal)), 2e-5 * c.length) << tilt;
+                        g.force_factor * dot(e, cross(arm, g.normal)), 2e-5 * c.length)
+                << tilt;
         }
     }
 }

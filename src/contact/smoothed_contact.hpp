@@ -45,7 +45,9 @@ CYLPACK_HD SmoothedOverlap smoothed_overlap(const Cylinder& ci, Vec3 ai, const C
     return out;
 }
 
-CYLPACK_HD bool in_flat_cone(const SmoothedSupport& sp) { return sp.zone != SupportZone::rim; }
+CYLPACK_HD bool in_flat_cone(const SmoothedSupport& sp) {
+    return sp.zone != SupportZone::rim;
+}
 
 // One Newton step on the unit sphere for min f_s: the tangent Hessian is the sum of the two
 // support curvatures less f_s, positive definite where either body is on a dome or barrel.
@@ -124,7 +126,7 @@ CYLPACK_HD SmoothedMinimum minimise_smoothed_overlap(const Cylinder& ci, Vec3 ai
         if (norm(reject(at.gradient, n)) <= 1e-13 * size) break;
         if (!newton_update(ci, ai, cj, aj, offset, si, sj, size, n, at)) break;
     }
-    return {at.value, n, at.support_i.point, at.support_j.point, at.support_i.zone,
+    return {at.value,         n, at.support_i.point, at.support_j.point, at.support_i.zone,
             at.support_j.zone};
 }
 
@@ -155,7 +157,8 @@ CYLPACK_HD DepthSmoothing depth_smoothing(const Cylinder& c, double depth, doubl
     DepthSmoothing out;
     out.smoothing.face =
         smoothing_angle(smoothing_angle_of(kappa / (2.0 * c.radius), depth, out.face_rate));
-    out.smoothing.band = smoothing_angle(smoothing_angle_of(kappa / c.length, depth, out.band_rate));
+    out.smoothing.band =
+        smoothing_angle(smoothing_angle_of(kappa / c.length, depth, out.band_rate));
     return out;
 }
 
@@ -195,7 +198,8 @@ CYLPACK_HD ContactGeometry smoothed_collide_with_axes(const Cylinder& ci, Vec3 x
     Vec3 starts[detail::NearMinima::capacity];
     int start_count = 0;
     for (int k = 0; k < near.count; ++k)
-        if (near.value[k] <= near.level(depth) && dot(near.normal[k], n) < detail::NearMinima::cluster_cosine)
+        if (near.value[k] <= near.level(depth) &&
+            dot(near.normal[k], n) < detail::NearMinima::cluster_cosine)
             starts[start_count++] = near.normal[k];
     if (start_count == 0 && !in_flat_cone(at.support_i) && !in_flat_cone(at.support_j)) {
         // Rim on rim and alone: the exact depth is the fixed point, the force the Hertz force.
@@ -223,8 +227,8 @@ CYLPACK_HD ContactGeometry smoothed_collide_with_axes(const Cylinder& ci, Vec3 x
         }
         bool switched = false;
         for (int k = 0; k < start_count && pass == 0; ++k) {
-            const SmoothedMinimum other = minimise_smoothed_overlap(ci, ai, cj, aj, offset, starts[k],
-                                                                    di.smoothing, dj.smoothing);
+            const SmoothedMinimum other = minimise_smoothed_overlap(
+                ci, ai, cj, aj, offset, starts[k], di.smoothing, dj.smoothing);
             if (other.depth < at.value - 1e-15 * size) {
                 n = other.normal;
                 at = smoothed_overlap(ci, ai, cj, aj, offset, n, di.smoothing, dj.smoothing);
