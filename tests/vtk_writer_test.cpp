@@ -1,4 +1,5 @@
-// VTK writer: files parse back with consistent counts, cylinder surfaces are exact, pvd is ordered.
+// VTK writer: files parse back with consistent counts, cylinder surfaces are
+// exact, pvd is ordered.
 #include "io/vtk_writer.hpp"
 
 #include <gtest/gtest.h>
@@ -29,8 +30,9 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double pi = std::numbers::pi;
 
-// ---- A minimal XML reader: enough of XML 1.0 for what the writers emit (elements, attributes,
-// character data, the prolog), strict about nesting, so that a malformed file fails the test.
+// ---- A minimal XML reader: enough of XML 1.0 for what the writers emit
+// (elements, attributes, character data, the prolog), strict about nesting, so
+// that a malformed file fails the test.
 
 struct XmlElement {
     std::string name;
@@ -190,7 +192,8 @@ XmlElement read_xml(const fs::path& path) {
     return XmlParser(read_text(path)).parse_document();
 }
 
-// Every value of an ASCII DataArray, read with strtod so that a round trip can be checked exactly.
+// Every value of an ASCII DataArray, read with strtod so that a round trip can
+// be checked exactly.
 std::vector<double> values(const XmlElement& array) {
     EXPECT_EQ(array.attribute("format"), "ascii");
     std::vector<double> out;
@@ -214,10 +217,11 @@ int components(const XmlElement& array) {
     return found == array.attributes.end() ? 1 : std::stoi(found->second);
 }
 
-// Checks one PolyData file against VTK's rules: every point array has NumberOfPoints tuples and
-// every cell array one tuple per cell (verts, lines, strips, polys in total); offsets increase and
-// end at the connectivity's length; connectivity indexes existing points; each array's value
-// count is components x tuples. Returns the root for further checks.
+// Checks one PolyData file against VTK's rules: every point array has
+// NumberOfPoints tuples and every cell array one tuple per cell (verts, lines,
+// strips, polys in total); offsets increase and end at the connectivity's
+// length; connectivity indexes existing points; each array's value count is
+// components x tuples. Returns the root for further checks.
 XmlElement check_poly_data(const fs::path& path) {
     XmlElement root = read_xml(path);
     EXPECT_EQ(root.name, "VTKFile");
@@ -281,7 +285,8 @@ class VtkWriterTest : public ::testing::Test {
     fs::path dir_;
 };
 
-// A few particles in general poses, stored as the engine would: one array per field.
+// A few particles in general poses, stored as the engine would: one array per
+// field.
 struct ParticleArrays {
     std::vector<std::int64_t> id{7, 11, 42};
     std::vector<Vec3> position{{0.1, 0.2, 0.3}, {-0.05, 1.0 / 3.0, 0.0125}, {1e-9, -2.5, 7.0}};
@@ -309,6 +314,79 @@ TEST(AxisElevation, HorizontalIsZeroVerticalIsPlusMinusNinety) {
     EXPECT_EQ(axis_elevation_degrees({0.0, 0.0, 1.0 + 1e-16}), 90.0);
 }
 
+TEST(AxisElevation, AngleToHorizontalIsTheSameForEitherEndOfTheAxis) {
+    EXPECT_NEAR(axis_angle_to_horizontal_degrees({0.0, 0.0, -1.0}), 90.0, 1e-12);
+    EXPECT_NEAR(axis_angle_to_horizontal_degrees({0.0, 0.0, 1.0}), 90.0, 1e-12);
+    EXPECT_NEAR(axis_angle_to_horizontal_degrees({0.0, 1.0, 0.0}), 0.0, 1e-12);
+    const Vec3 tilted = normalized(Vec3{0.0, 1.0, -std::sqrt(3.0)});
+    EXPECT_NEAR(axis_angle_to_horizontal_degrees(tilted), 60.0, 1e-12);
+    EXPECT_EQ(axis_angle_to_horizontal_degrees(tilted), axis_angle_to_horizontal_degrees(-tilted));
+}
+
+// A small hand-made packing whose every written value the test knows exactly:
+// unit quaternions whose norm is 1.0 in floating point (so that normalising
+// leaves them as they are) for a standing, a lying, a tilted and an upside-down
+// cylinder, and speeds 5, 2, 3 and 0.
+struct HandMadePacking {
+    std::vector<std::int64_t> id{3, 1, 4, 159};
+    std::vector<Vec3> position{
+        {0.01, 0.02, 0.005}, {-0.25, 1.0 / 3.0, 0.0125}, {1e-9, 2.5, 7.0}, {0.1, 0.2, 0.3}};
+    std::vector<Vec3> velocity{{3.0, 4.0, 0.0}, {0.0, 0.0, -2.0}, {1.0, 2.0, 2.0}, {0.0, 0.0, 0.0}};
+    std::vector<Vec3> angular_velocity{
+        {1.0, 2.0, 3.0}, {0.0, 0.0, 0.0}, {-4.0, 0.1, 0.7}, {0.5, -0.5, 1e-300}};
+    std::vector<Quat> orientation{{1.0, 0.0, 0.0, 0.0},   // axis +z
+                                  {0.5, 0.5, 0.5, 0.5},   // axis +x (a third of a turn)
+                                  {0.6, 0.8, 0.0, 0.0},   // axis (0, -0.96, -0.28)
+                                  {0.0, 1.0, 0.0, 0.0}};  // axis -z
+    std::vector<double> radius{0.005, 0.004, 0.0025, 0.001};
+    std::vector<double> length{0.01, 0.002, 0.03, 0.0111};
+    std::vector<double> speed{5.0, 2.0, 3.0, 0.0};
+
+    ParticleFrameView view() const {
+        return {id, position, velocity, angular_velocity, orientation, radius, length};
+    }
+    // The rotated body z axis, the third column of the rotation matrix of q.
+    static Vec3 axis_of(Quat q) {
+        return {2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x),
+                q.w * q.w - q.x * q.x - q.y * q.y + q.z * q.z};
+    }
+};
+
+// Orientations and sizes read back to what the test wrote, bit for bit; the
+// angles to the values the test derives from its own input, |theta_z| being the
+// active scalar.
+TEST_F(VtkWriterTest, OrientationSizeAndAnglesReadBackToTheValuesWritten) {
+    const HandMadePacking p;
+    const fs::path file = dir_ / "particles.vtp";
+    write_particles_vtp(file, p.view(), 0.125);
+    const XmlElement root = check_poly_data(file);
+    const XmlElement& data = root.child("PolyData").child("Piece").child("PointData");
+    EXPECT_EQ(data.attribute("Scalars"), "absolute_theta_z_deg");
+    EXPECT_EQ(components(data.array("size")), 3);
+    std::vector<double> orientation, size;
+    for (std::size_t k = 0; k < 4; ++k) {
+        const Quat q = p.orientation[k];
+        orientation.insert(orientation.end(), {q.w, q.x, q.y, q.z});
+        size.insert(size.end(), {2.0 * p.radius[k], 2.0 * p.radius[k], p.length[k]});
+    }
+    EXPECT_EQ(values(data.array("orientation")), orientation);
+    EXPECT_EQ(values(data.array("size")), size);
+    EXPECT_EQ(values(data.array("speed")), p.speed);
+    const std::vector<double> theta = values(data.array("theta_z_deg"));
+    const std::vector<double> absolute_theta = values(data.array("absolute_theta_z_deg"));
+    ASSERT_EQ(theta.size(), 4u);
+    ASSERT_EQ(absolute_theta.size(), 4u);
+    for (std::size_t k = 0; k < 4; ++k) {
+        const double elevation =
+            std::asin(HandMadePacking::axis_of(p.orientation[k]).z) * 180.0 / pi;
+        EXPECT_NEAR(theta[k], elevation, 1e-12) << k;
+        EXPECT_NEAR(absolute_theta[k], std::fabs(elevation), 1e-12) << k;
+    }
+    EXPECT_NEAR(absolute_theta[2], std::asin(0.28) * 180.0 / pi, 1e-12);
+    EXPECT_NEAR(theta[3], -90.0, 1e-12);
+    EXPECT_NEAR(absolute_theta[3], 90.0, 1e-12);
+}
+
 TEST_F(VtkWriterTest, ParticlesRoundTripWithConsistentCounts) {
     const ParticleArrays p;
     const fs::path file = dir_ / "particles.vtp";
@@ -325,7 +403,7 @@ TEST_F(VtkWriterTest, ParticlesRoundTripWithConsistentCounts) {
     EXPECT_EQ(data.array("id").attribute("type"), "Int64");
     EXPECT_EQ(values(data.array("id")), (std::vector<double>{7, 11, 42}));
     for (const char* name : {"velocity", "angular_velocity", "axis", "radius", "length", "speed",
-                             "theta_z_deg", "orientation"}) {
+                             "theta_z_deg", "absolute_theta_z_deg", "orientation", "size"}) {
         EXPECT_EQ(data.array(name).attribute("type"), "Float64") << name;
     }
 
@@ -398,7 +476,8 @@ TEST_F(VtkWriterTest, UnwritablePathThrowsNamingThePath) {
         EXPECT_NE(std::string(error.what()).find(missing.string()), std::string::npos)
             << error.what();
     }
-    // A regular file where a folder should be (fails as root too, unlike a read-only folder).
+    // A regular file where a folder should be (fails as root too, unlike a
+    // read-only folder).
     std::ofstream(dir_ / "plain_file") << "x";
     EXPECT_THROW(write_pvd(dir_ / "plain_file" / "series.pvd", {}), std::runtime_error);
 }
@@ -419,7 +498,7 @@ TEST_F(VtkWriterTest, NonFiniteValueIsRefusedAndLeavesThePreviousFrame) {
 struct Surface {
     std::vector<Vec3> points;
     std::vector<std::array<std::size_t, 3>> triangles;
-    std::vector<double> cell_id, cell_theta;
+    std::vector<double> cell_id, cell_theta, cell_absolute_theta;
 };
 
 Surface read_surface(const fs::path& path) {
@@ -442,12 +521,14 @@ Surface read_surface(const fs::path& path) {
                                static_cast<std::size_t>(connectivity[k + 2])});
     }
     s.cell_id = values(piece.child("CellData").array("id"));
+    EXPECT_EQ(piece.child("CellData").attribute("Scalars"), "absolute_theta_z_deg");
     s.cell_theta = values(piece.child("CellData").array("theta_z_deg"));
+    s.cell_absolute_theta = values(piece.child("CellData").array("absolute_theta_z_deg"));
     return s;
 }
 
-// Divergence theorem: V = sum over triangles of (a . (b x c)) / 6, taken about `origin` to keep
-// float32 rounding of far-away points out of the sum.
+// Divergence theorem: V = sum over triangles of (a . (b x c)) / 6, taken about
+// `origin` to keep float32 rounding of far-away points out of the sum.
 double enclosed_volume(const Surface& s, Vec3 origin) {
     double v = 0.0;
     for (const auto& t : s.triangles) {
@@ -489,9 +570,10 @@ TEST_F(VtkWriterTest, SurfaceVerticesLieOnTheCylinder) {
     EXPECT_NEAR(norm(s.points[2 * segments] - (centre - 0.5 * length * axis)), 0.0, tolerance);
     EXPECT_NEAR(norm(s.points[2 * segments + 1] - (centre + 0.5 * length * axis)), 0.0, tolerance);
     for (const double id_value : s.cell_id) EXPECT_EQ(id_value, 5.0);
-    for (const double theta : s.cell_theta) {
-        EXPECT_NEAR(theta, std::asin(axis.z) * 180.0 / pi, 1e-5);
-    }
+    const double elevation = std::asin(axis.z) * 180.0 / pi;  // negative: the axis points down
+    for (const double theta : s.cell_theta) EXPECT_NEAR(theta, elevation, 1e-5);
+    ASSERT_EQ(s.cell_absolute_theta.size(), 4u * segments);
+    for (const double theta : s.cell_absolute_theta) EXPECT_NEAR(theta, -elevation, 1e-5);
 }
 
 TEST_F(VtkWriterTest, SurfaceIsClosedAndOutward) {
@@ -502,7 +584,8 @@ TEST_F(VtkWriterTest, SurfaceIsClosedAndOutward) {
     ASSERT_EQ(s.points.size(), 3u * 22u);
     ASSERT_EQ(s.triangles.size(), 3u * 40u);
 
-    // Closed and consistently wound: every directed edge occurs once and its reverse once.
+    // Closed and consistently wound: every directed edge occurs once and its
+    // reverse once.
     std::map<std::pair<std::size_t, std::size_t>, int> edges;
     for (const auto& t : s.triangles) {
         for (int e = 0; e < 3; ++e) ++edges[{t[e], t[(e + 1) % 3]}];
@@ -511,8 +594,8 @@ TEST_F(VtkWriterTest, SurfaceIsClosedAndOutward) {
         EXPECT_EQ(count, 1);
         EXPECT_EQ(edges.count({edge.second, edge.first}), 1u);
     }
-    // Outward: each triangle's signed volume about its particle's centre is positive (the
-    // cylinder is convex and the centre inside).
+    // Outward: each triangle's signed volume about its particle's centre is
+    // positive (the cylinder is convex and the centre inside).
     for (std::size_t k = 0; k < s.triangles.size(); ++k) {
         const Vec3 centre = p.position[k / 40];
         const auto& t = s.triangles[k];
@@ -588,7 +671,8 @@ TEST_F(VtkWriterTest, ContactsCarryForcesScenarioAndWallIds) {
     EXPECT_EQ(values(data.array("id_i")), (std::vector<double>{3, 4}));
     EXPECT_EQ(values(data.array("id_j")), (std::vector<double>{4, -1}));
 
-    // The code -> name table: VTK's ASCII strings are byte values, each string ended by 0.
+    // The code -> name table: VTK's ASCII strings are byte values, each string
+    // ended by 0.
     const XmlElement& names = poly.child("FieldData").array("scenario_names");
     EXPECT_EQ(names.attribute("type"), "String");
     EXPECT_EQ(names.integer_attribute("NumberOfTuples"), scenario_count);
@@ -643,7 +727,8 @@ TEST_F(VtkWriterTest, PvdSeriesIsRewrittenAfterEachFrame) {
     }
 }
 
-// ---- Independent readers, where the machine has them (none is needed for the tests above).
+// ---- Independent readers, where the machine has them (none is needed for the
+// tests above).
 
 int run_python(const std::string& interpreter, const fs::path& script, const fs::path& dir) {
     const std::string command =
@@ -680,8 +765,9 @@ TEST_F(VtkWriterTest, PythonXmlParserAcceptsEveryFile) {
     EXPECT_EQ(run_python("python3", script, dir_), 0);
 }
 
-// VTK's own XML reader (the one ParaView uses), through its Python bindings when installed
-// (Debian: python3-vtk9). Checks counts, the named arrays, and that the reader raised no error.
+// VTK's own XML reader (the one ParaView uses), through its Python bindings
+// when installed (Debian: python3-vtk9). Checks counts, the named arrays, and
+// that the reader raised no error.
 TEST_F(VtkWriterTest, VtkReaderAcceptsEveryFileWhereInstalled) {
     std::string interpreter;
     for (const char* candidate : {"python3", "/usr/bin/python3"}) {
@@ -693,40 +779,48 @@ TEST_F(VtkWriterTest, VtkReaderAcceptsEveryFileWhereInstalled) {
     if (interpreter.empty()) GTEST_SKIP() << "no Python with the vtk module";
     write_sample_frames(dir_);
     const fs::path script = dir_ / "check_vtk.py";
-    std::ofstream(script)
-        << "import sys, vtk\n"
-           "errors = []\n"
-           "def read(name):\n"
-           "    r = vtk.vtkXMLPolyDataReader()\n"
-           "    r.AddObserver('ErrorEvent', lambda o, e: errors.append(name))\n"
-           "    r.GetExecutive().AddObserver('ErrorEvent', lambda o, e: errors.append(name))\n"
-           "    r.SetFileName(sys.argv[1] + '/' + name)\n"
-           "    r.Update()\n"
-           "    return r.GetOutput()\n"
-           "p = read('particles.vtp')\n"
-           "assert p.GetNumberOfPoints() == 3 and p.GetNumberOfVerts() == 3\n"
-           "pd = p.GetPointData()\n"
-           "for a in ('id','velocity','angular_velocity','axis','orientation','radius',\n"
-           "          'length','speed','theta_z_deg'):\n"
-           "    assert pd.GetArray(a) is not None and pd.GetArray(a).GetNumberOfTuples() == 3, a\n"
-           "assert pd.GetScalars().GetName() == 'theta_z_deg'\n"
-           "assert abs(pd.GetArray('theta_z_deg').GetValue(2) + 90) < 1e-9\n"
-           "assert p.GetFieldData().GetArray('TimeValue').GetValue(0) == 0.25\n"
-           "s = read('surfaces.vtp')\n"
-           "assert s.GetNumberOfPoints() == 3 * 18 and s.GetNumberOfPolys() == 3 * 32\n"
-           "assert s.GetCellData().GetArray('id').GetValue(32) == 11\n"
-           "m = vtk.vtkMassProperties()\n"
-           "m.SetInputData(s)\n"
-           "m.Update()\n"
-           "assert m.GetVolume() > 0\n"
-           "c = read('contacts.vtp')\n"
-           "assert c.GetNumberOfLines() == 1 and c.GetNumberOfPoints() == 2\n"
-           "cd = c.GetCellData()\n"
-           "assert cd.GetArray('id_j').GetValue(0) == -1\n"
-           "names = c.GetFieldData().GetAbstractArray('scenario_names')\n"
-           "assert names.GetNumberOfValues() == 11, names.GetNumberOfValues()\n"
-           "assert names.GetValue(int(cd.GetArray('scenario').GetValue(0))) == 'band-plane'\n"
-           "assert not errors, errors\n";
+    std::ofstream(script) << "import sys, vtk\n"
+                             "errors = []\n"
+                             "def read(name):\n"
+                             "    r = vtk.vtkXMLPolyDataReader()\n"
+                             "    r.AddObserver('ErrorEvent', lambda o, e: errors.append(name))\n"
+                             "    r.GetExecutive().AddObserver('ErrorEvent', lambda o, e: "
+                             "errors.append(name))\n"
+                             "    r.SetFileName(sys.argv[1] + '/' + name)\n"
+                             "    r.Update()\n"
+                             "    return r.GetOutput()\n"
+                             "p = read('particles.vtp')\n"
+                             "assert p.GetNumberOfPoints() == 3 and p.GetNumberOfVerts() == 3\n"
+                             "pd = p.GetPointData()\n"
+                             "for a in "
+                             "('id','velocity','angular_velocity','axis','orientation','size','"
+                             "radius',\n"
+                             "          'length','speed','theta_z_deg','absolute_theta_z_deg'):\n"
+                             "    assert pd.GetArray(a) is not None and "
+                             "pd.GetArray(a).GetNumberOfTuples() == 3, a\n"
+                             "assert pd.GetScalars().GetName() == 'absolute_theta_z_deg'\n"
+                             "assert abs(pd.GetArray('theta_z_deg').GetValue(2) + 90) < 1e-9\n"
+                             "assert abs(pd.GetArray('absolute_theta_z_deg').GetValue(2) - 90) < "
+                             "1e-9\n"
+                             "assert pd.GetArray('size').GetTuple3(1) == (0.008, 0.008, 0.002)\n"
+                             "assert p.GetFieldData().GetArray('TimeValue').GetValue(0) == 0.25\n"
+                             "s = read('surfaces.vtp')\n"
+                             "assert s.GetNumberOfPoints() == 3 * 18 and s.GetNumberOfPolys() == 3 "
+                             "* 32\n"
+                             "assert s.GetCellData().GetArray('id').GetValue(32) == 11\n"
+                             "m = vtk.vtkMassProperties()\n"
+                             "m.SetInputData(s)\n"
+                             "m.Update()\n"
+                             "assert m.GetVolume() > 0\n"
+                             "c = read('contacts.vtp')\n"
+                             "assert c.GetNumberOfLines() == 1 and c.GetNumberOfPoints() == 2\n"
+                             "cd = c.GetCellData()\n"
+                             "assert cd.GetArray('id_j').GetValue(0) == -1\n"
+                             "names = c.GetFieldData().GetAbstractArray('scenario_names')\n"
+                             "assert names.GetNumberOfValues() == 11, names.GetNumberOfValues()\n"
+                             "assert names.GetValue(int(cd.GetArray('scenario').GetValue(0))) == "
+                             "'band-plane'\n"
+                             "assert not errors, errors\n";
     EXPECT_EQ(run_python(interpreter, script, dir_), 0)
         << "rerun: " << interpreter << " " << script << " " << dir_;
 }

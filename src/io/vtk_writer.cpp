@@ -1,4 +1,5 @@
-// VTK XML PolyData and .pvd writers: one buffered, atomically renamed stream per file.
+// VTK XML PolyData and .pvd writers: one buffered, atomically renamed stream
+// per file.
 #include "io/vtk_writer.hpp"
 
 #include <algorithm>
@@ -19,9 +20,10 @@
 namespace cylpack::io {
 namespace {
 
-// Text is gathered in one buffer and handed to stdio in large blocks: a 10,000-particle surface
-// frame is ~50 MB, and per-value stream insertion or string building would dominate the run.
-// The file is "<path>.tmp" until commit() renames it; destruction without commit() removes it.
+// Text is gathered in one buffer and handed to stdio in large blocks: a
+// 10,000-particle surface frame is ~50 MB, and per-value stream insertion or
+// string building would dominate the run. The file is "<path>.tmp" until
+// commit() renames it; destruction without commit() removes it.
 class AtomicTextFile {
   public:
     explicit AtomicTextFile(std::filesystem::path path)
@@ -49,8 +51,9 @@ class AtomicTextFile {
 
     void integer(std::int64_t value) { append_chars(value); }
 
-    // Shortest text that reads back to the same value; std::to_chars never allocates. Negative
-    // zero is written as 0 (as io::format_number does), so that files do not differ by "-0".
+    // Shortest text that reads back to the same value; std::to_chars never
+    // allocates. Negative zero is written as 0 (as io::format_number does), so
+    // that files do not differ by "-0".
     void number(double value) { append_chars(value == 0.0 ? 0.0 : value); }
     void number(float value) { append_chars(value == 0.0f ? 0.0f : value); }
 
@@ -98,8 +101,8 @@ class AtomicTextFile {
     bool committed_ = false;
 };
 
-// VTK's ASCII reader rejects "nan"/"inf" and with them the whole file, so refuse them here with
-// enough context to find the culprit.
+// VTK's ASCII reader rejects "nan"/"inf" and with them the whole file, so
+// refuse them here with enough context to find the culprit.
 template <class T>
 T finite(T value, const AtomicTextFile& out, std::string_view array, std::size_t tuple) {
     if (!std::isfinite(value)) {
@@ -128,8 +131,8 @@ void end_array(AtomicTextFile& out) {
     out.text("\n        </DataArray>\n");
 }
 
-// One tuple per line for vectors and a few values per line for scalars keep the file readable
-// without costing more than one separator per value.
+// One tuple per line for vectors and a few values per line for scalars keep the
+// file readable without costing more than one separator per value.
 void separator(AtomicTextFile& out, std::size_t index, std::size_t per_line) {
     if (index == 0) return;
     out.text(index % per_line == 0 ? "\n" : " ");
@@ -179,13 +182,15 @@ void write_xml_header(AtomicTextFile& out, std::string_view type) {
 
 void write_time_value(AtomicTextFile& out, double time) {
     out.text(
-        "        <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+        "        <DataArray type=\"Float64\" Name=\"TimeValue\" "
+        "NumberOfTuples=\"1\" "
         "format=\"ascii\">");
     out.number(finite(time, out, "TimeValue", 0));
     out.text("</DataArray>\n");
 }
 
-// Opens <PolyData>, its field data, and the single <Piece> with the counts VTK expects.
+// Opens <PolyData>, its field data, and the single <Piece> with the counts VTK
+// expects.
 void begin_poly_data(AtomicTextFile& out, std::optional<double> time, std::size_t points,
                      std::size_t verts, std::size_t lines, std::size_t polys, bool scenario_names) {
     write_xml_header(out, "PolyData");
@@ -194,9 +199,11 @@ void begin_poly_data(AtomicTextFile& out, std::optional<double> time, std::size_
         out.text("    <FieldData>\n");
         if (time) write_time_value(out, *time);
         if (scenario_names) {
-            // VTK writes ASCII string arrays as the byte values of each string, each ended by 0.
+            // VTK writes ASCII string arrays as the byte values of each string, each
+            // ended by 0.
             out.text(
-                "        <DataArray type=\"String\" Name=\"scenario_names\" NumberOfTuples=\"");
+                "        <DataArray type=\"String\" Name=\"scenario_names\" "
+                "NumberOfTuples=\"");
             out.integer(scenario_count);
             out.text("\" format=\"ascii\">\n");
             for (int code = 0; code < scenario_count; ++code) {
@@ -225,8 +232,8 @@ void end_poly_data(AtomicTextFile& out) {
     out.text("    </Piece>\n  </PolyData>\n</VTKFile>\n");
 }
 
-// Connectivity and end offsets (VTK XML offsets are one past each cell, without a leading 0) of
-// `cells` cells of `corners` consecutive points each.
+// Connectivity and end offsets (VTK XML offsets are one past each cell, without
+// a leading 0) of `cells` cells of `corners` consecutive points each.
 void write_cells(AtomicTextFile& out, std::string_view element, std::size_t cells,
                  std::size_t corners) {
     out.text("      <");
@@ -279,8 +286,8 @@ Vec3 particle_velocity(const ParticleFrameView& view, std::size_t k) {
 Vec3 particle_angular_velocity(const ParticleFrameView& view, std::size_t k) {
     return view.angular_velocity.empty() ? Vec3{} : view.angular_velocity[k];
 }
-// Normalised first, so that a quaternion that has drifted slightly off unit length still draws a
-// cylinder of the right shape.
+// Normalised first, so that a quaternion that has drifted slightly off unit
+// length still draws a cylinder of the right shape.
 Quat particle_orientation(const ParticleFrameView& view, std::size_t k) {
     return normalized(view.orientation[k]);
 }
@@ -316,6 +323,10 @@ double axis_elevation_degrees(Vec3 axis) {
     return std::asin(a_z) * (180.0 / std::numbers::pi);
 }
 
+double axis_angle_to_horizontal_degrees(Vec3 axis) {
+    return std::fabs(axis_elevation_degrees(axis));
+}
+
 void write_particles_vtp(const std::filesystem::path& path, const ParticleFrameView& view,
                          double time) {
     check_view(view, path);
@@ -323,7 +334,9 @@ void write_particles_vtp(const std::filesystem::path& path, const ParticleFrameV
     AtomicTextFile out(path);
     begin_poly_data(out, time, n, n, 0, 0, false);
 
-    out.text("      <PointData Scalars=\"theta_z_deg\" Vectors=\"velocity\">\n");
+    out.text(
+        "      <PointData Scalars=\"absolute_theta_z_deg\" "
+        "Vectors=\"velocity\">\n");
     write_integers(out, "Int64", "id", n, [&](std::size_t k) { return particle_id(view, k); });
     write_vector_float64(out, "velocity", n,
                          [&](std::size_t k) { return particle_velocity(view, k); });
@@ -343,12 +356,21 @@ void write_particles_vtp(const std::filesystem::path& path, const ParticleFrameV
         }
     }
     end_array(out);
+    // Extents along body x, y, z: what a glyph of a unit cylinder along z is
+    // scaled by.
+    write_vector_float64(out, "size", n, [&](std::size_t k) {
+        const double diameter = 2.0 * view.radius[k];
+        return Vec3{diameter, diameter, view.length[k]};
+    });
     write_scalar_float64(out, "radius", n, [&](std::size_t k) { return view.radius[k]; });
     write_scalar_float64(out, "length", n, [&](std::size_t k) { return view.length[k]; });
     write_scalar_float64(out, "speed", n,
                          [&](std::size_t k) { return norm(particle_velocity(view, k)); });
     write_scalar_float64(out, "theta_z_deg", n, [&](std::size_t k) {
         return axis_elevation_degrees(body_z(particle_orientation(view, k)));
+    });
+    write_scalar_float64(out, "absolute_theta_z_deg", n, [&](std::size_t k) {
+        return axis_angle_to_horizontal_degrees(body_z(particle_orientation(view, k)));
     });
     out.text("      </PointData>\n");
 
@@ -383,8 +405,9 @@ void write_particle_surfaces_vtp(const std::filesystem::path& path, const Partic
     AtomicTextFile out(path);
     begin_poly_data(out, time, n * points_per_particle, 0, 0, n * triangles_per_particle, false);
 
-    // Per particle: bottom ring 0..s-1 (body z = -L/2), top ring s..2s-1, then the bottom and top
-    // face centres; angles increase counter-clockwise seen from +body z.
+    // Per particle: bottom ring 0..s-1 (body z = -L/2), top ring s..2s-1, then
+    // the bottom and top face centres; angles increase counter-clockwise seen
+    // from +body z.
     out.text("      <Points>\n");
     begin_array(out, "Float32", "Points", 3);
     const auto point = [&](Vec3 p, std::size_t particle) {
@@ -409,7 +432,8 @@ void write_particle_surfaces_vtp(const std::filesystem::path& path, const Partic
     }
     out.text("        </DataArray>\n      </Points>\n");
 
-    // Triangles wound counter-clockwise seen from outside, so their normals point outward.
+    // Triangles wound counter-clockwise seen from outside, so their normals point
+    // outward.
     out.text("      <Polys>\n");
     begin_array(out, "Int64", "connectivity", 1);
     const auto triangle = [&](std::size_t a, std::size_t b, std::size_t c) {
@@ -439,7 +463,7 @@ void write_particle_surfaces_vtp(const std::filesystem::path& path, const Partic
                    [](std::size_t k) { return 3 * (k + 1); });
     out.text("      </Polys>\n");
 
-    out.text("      <CellData Scalars=\"theta_z_deg\">\n");
+    out.text("      <CellData Scalars=\"absolute_theta_z_deg\">\n");
     begin_array(out, "Int64", "id", 1);
     for (std::size_t i = 0; i < n; ++i) {
         const std::int64_t id = particle_id(view, i);
@@ -450,22 +474,27 @@ void write_particle_surfaces_vtp(const std::filesystem::path& path, const Partic
         out.text("\n");
     }
     out.text("        </DataArray>\n");
-    begin_array(out, "Float32", "theta_z_deg", 1);
-    for (std::size_t i = 0; i < n; ++i) {
-        // The shortest float text is short for this value; format it once, repeat the bytes.
-        char digits[32];
-        const auto theta =
-            static_cast<float>(axis_elevation_degrees(body_z(particle_orientation(view, i))));
-        const auto end =
-            std::to_chars(digits, digits + sizeof digits, finite(theta, out, "theta_z_deg", i)).ptr;
-        const std::string_view text(digits, static_cast<std::size_t>(end - digits));
-        for (std::size_t k = 0; k < triangles_per_particle; ++k) {
-            separator(out, k, 12);
-            out.text(text);
+    for (const bool absolute : {false, true}) {
+        const char* name = absolute ? "absolute_theta_z_deg" : "theta_z_deg";
+        begin_array(out, "Float32", name, 1);
+        for (std::size_t i = 0; i < n; ++i) {
+            // The shortest float text is short for this value; format it once, repeat
+            // the bytes.
+            char digits[32];
+            const Vec3 axis = body_z(particle_orientation(view, i));
+            const auto theta = static_cast<float>(absolute ? axis_angle_to_horizontal_degrees(axis)
+                                                           : axis_elevation_degrees(axis));
+            const auto end =
+                std::to_chars(digits, digits + sizeof digits, finite(theta, out, name, i)).ptr;
+            const std::string_view text(digits, static_cast<std::size_t>(end - digits));
+            for (std::size_t k = 0; k < triangles_per_particle; ++k) {
+                separator(out, k, 12);
+                out.text(text);
+            }
+            out.text("\n");
         }
-        out.text("\n");
+        out.text("        </DataArray>\n");
     }
-    out.text("        </DataArray>\n");
     out.text("      </CellData>\n");
     end_poly_data(out);
     out.commit();
@@ -529,7 +558,8 @@ void PvdSeries::add(double time, std::string file) {
     try {
         write_pvd(path_, entries_);
     } catch (...) {
-        // Keep the list in step with the file on disk, so a retry does not list the frame twice.
+        // Keep the list in step with the file on disk, so a retry does not list the
+        // frame twice.
         entries_.pop_back();
         throw;
     }
