@@ -17,6 +17,8 @@ find_package(OpenMP REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
+# zlib compresses the VTK frames' appended binary data (src/io/vtk_writer.cpp).
+find_package(ZLIB REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
 add_library(cylpack_warnings INTERFACE)
@@ -40,7 +42,7 @@ add_library(cylpack_core STATIC ${CYLPACK_SOURCES} ${CYLPACK_REVISION_FILE})
 add_dependencies(cylpack_core cylpack_source_revision)
 target_include_directories(cylpack_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(cylpack_core PUBLIC OpenMP::OpenMP_CXX CLI11::CLI11 nlohmann_json::nlohmann_json
-                                          PkgConfig::TOMLPP PRIVATE cylpack_warnings)
+                                          PkgConfig::TOMLPP PRIVATE ZLIB::ZLIB cylpack_warnings)
 target_compile_definitions(cylpack_core PUBLIC CYLPACK_VERSION="${PROJECT_VERSION}")
 # sqrt without the errno check: every std::sqrt becomes one sqrtsd instead of sqrtsd, a compare
 # and a branch to the libm call that would set errno for a negative argument. The results are the

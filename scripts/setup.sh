@@ -7,6 +7,7 @@ packages=(
   libcli11-dev          # command line parsing
   libtomlplusplus-dev   # TOML configuration files
   nlohmann-json3-dev    # JSON summaries and analysis output
+  zlib1g-dev            # compression of the VTK frames' binary data (ParaView's zlib layout)
   libgtest-dev          # unit tests
   libbenchmark-dev      # bench/
   libfcl-dev            # test-only reference for cylinder-cylinder collision yes/no

@@ -7,7 +7,8 @@ include(GoogleTest)
 file(GLOB CYLPACK_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(cylpack_test_support STATIC ${CYLPACK_TEST_SUPPORT} ${CMAKE_CURRENT_SOURCE_DIR}/support/empty.cpp)
 target_include_directories(cylpack_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cylpack_test_support PUBLIC cylpack_core PkgConfig::FCL GTest::gtest)
+# zlib: the VTK reader of support/vtk_xml_reader.* inflates the appended binary data itself.
+target_link_libraries(cylpack_test_support PUBLIC cylpack_core PkgConfig::FCL GTest::gtest ZLIB::ZLIB)
 
 file(GLOB CYLPACK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(test_source ${CYLPACK_TESTS})

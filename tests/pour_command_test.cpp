@@ -9,6 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "support/vtk_xml_reader.hpp"
 
 namespace {
 
@@ -107,7 +110,8 @@ TEST(PourCommand, NarrowBoxIsAnalysedWithTheGapsItHolds) {
 
 // The contact network frames: as many lines as contacts.csv has rows, and every pair line no
 // longer than two bounding radii (a pair across the periodic boundary is drawn to the nearest
-// image of j, not across the box: the box is 3 cm wide, a contact 1.4 cm at most).
+// image of j, not across the box: the box is 3 cm wide, a contact 1.4 cm at most). The frames are
+// zlib-compressed binary, decoded here by the test's own reader.
 TEST(PourCommand, ContactFramesAndTheSurfaceMeshAreWritten) {
     const auto directory = fresh_directory("frames");
     const auto log = directory.string() + ".out";
@@ -120,7 +124,9 @@ TEST(PourCommand, ContactFramesAndTheSurfaceMeshAreWritten) {
     EXPECT_TRUE(std::filesystem::exists(directory / "surfaces.vtp"));
     const std::string pvd = read_file(directory / "contacts.pvd");
     EXPECT_NE(pvd.find("frames/contacts_000001.vtp"), std::string::npos) << pvd;
-    const std::string frame = read_file(directory / "frames" / "contacts_000001.vtp");
+    const auto frame =
+        cylpack::reference::read_vtk_xml(directory / "frames" / "contacts_000001.vtp");
+    const auto& piece = frame.root.child("PolyData").child("Piece");
 
     std::size_t contacts = 0;
     std::istringstream csv(read_file(directory / "contacts.csv"));
@@ -128,15 +134,15 @@ TEST(PourCommand, ContactFramesAndTheSurfaceMeshAreWritten) {
     std::getline(csv, line);
     while (std::getline(csv, line)) ++contacts;
     ASSERT_GT(contacts, 10u);
-    EXPECT_NE(frame.find("NumberOfLines=\"" + std::to_string(contacts) + "\""), std::string::npos);
+    EXPECT_EQ(piece.integer_attribute("NumberOfLines"), static_cast<long long>(contacts));
 
-    const std::size_t points = frame.find("Name=\"Points\"");
-    ASSERT_NE(points, std::string::npos);
-    std::istringstream numbers(frame.substr(frame.find('>', points) + 1));
+    const std::vector<double> points =
+        cylpack::reference::array_values(frame, piece.child("Points").child("DataArray"));
+    ASSERT_EQ(points.size(), 6 * contacts);
     const double bounding_radius = std::sqrt(0.005 * 0.005 + 0.005 * 0.005);  // R = L/2 = 5 mm
     for (std::size_t k = 0; k < contacts; ++k) {
-        double a[3], b[3];
-        ASSERT_TRUE(numbers >> a[0] >> a[1] >> a[2] >> b[0] >> b[1] >> b[2]) << k;
+        const double* a = &points[6 * k];
+        const double* b = a + 3;
         const double length =
             std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
                       (a[2] - b[2]) * (a[2] - b[2]));

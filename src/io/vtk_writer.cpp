@@ -1,8 +1,11 @@
-// VTK XML PolyData and .pvd writers: one buffered, atomically renamed stream
-// per file.
+// VTK XML PolyData and .pvd writers: one buffered, atomically renamed stream per file, its arrays
+// as text or zlib-compressed appended binary.
 #include "io/vtk_writer.hpp"
 
+#include <zlib.h>
+
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -12,6 +15,7 @@
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -20,21 +24,20 @@
 namespace cylpack::io {
 namespace {
 
-// Text is gathered in one buffer and handed to stdio in large blocks: a
-// 10,000-particle surface frame is ~50 MB, and per-value stream insertion or
-// string building would dominate the run. The file is "<path>.tmp" until
-// commit() renames it; destruction without commit() removes it.
-class AtomicTextFile {
+// Bytes are gathered in one buffer and handed to stdio in large blocks: a 10,000-particle surface
+// frame is ~50 MB of ASCII, and per-value stream insertion or string building would dominate the
+// run. The file is "<path>.tmp" until commit() renames it; destruction without commit() removes it.
+class AtomicFile {
   public:
-    explicit AtomicTextFile(std::filesystem::path path)
+    explicit AtomicFile(std::filesystem::path path)
         : path_(std::move(path)), temp_path_(path_.string() + ".tmp") {
         file_ = std::fopen(temp_path_.c_str(), "wb");
         if (file_ == nullptr) fail("cannot create", errno);
         buffer_.reserve(flush_threshold + 4096);
     }
-    AtomicTextFile(const AtomicTextFile&) = delete;
-    AtomicTextFile& operator=(const AtomicTextFile&) = delete;
-    ~AtomicTextFile() {
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+    ~AtomicFile() {
         if (file_ != nullptr) std::fclose(file_);
         if (!committed_) {
             std::error_code ignored;
@@ -51,9 +54,8 @@ class AtomicTextFile {
 
     void integer(std::int64_t value) { append_chars(value); }
 
-    // Shortest text that reads back to the same value; std::to_chars never
-    // allocates. Negative zero is written as 0 (as io::format_number does), so
-    // that files do not differ by "-0".
+    // Shortest text that reads back to the same value; std::to_chars never allocates. Negative
+    // zero is written as 0 (as io::format_number does), so that files do not differ by "-0".
     void number(double value) { append_chars(value == 0.0 ? 0.0 : value); }
     void number(float value) { append_chars(value == 0.0f ? 0.0f : value); }
 
@@ -101,109 +103,278 @@ class AtomicTextFile {
     bool committed_ = false;
 };
 
-// VTK's ASCII reader rejects "nan"/"inf" and with them the whole file, so
-// refuse them here with enough context to find the culprit.
+// The VTK type name of each value type the writers store.
 template <class T>
-T finite(T value, const AtomicTextFile& out, std::string_view array, std::size_t tuple) {
-    if (!std::isfinite(value)) {
-        throw std::domain_error("non-finite value in array " + std::string(array) + " at tuple " +
-                                std::to_string(tuple) + " of " + out.path().string());
+constexpr std::string_view vtk_type_name() {
+    if constexpr (std::is_same_v<T, double>) return "Float64";
+    if constexpr (std::is_same_v<T, float>) return "Float32";
+    if constexpr (std::is_same_v<T, std::int64_t>) return "Int64";
+    if constexpr (std::is_same_v<T, std::int32_t>) return "Int32";
+}
+
+// One VTK XML file being written: the markup streams to the file, and the data arrays either go
+// into it as text (ascii) or, compressed, into the appended block that end_document_and_commit()
+// writes after the markup (binary). Arrays are written one at a time: begin_array<T>, its values
+// (of type T) in order, end_array.
+class VtkXmlFile {
+  public:
+    VtkXmlFile(std::filesystem::path path, VtkEncoding encoding)
+        : out_(std::move(path)), encoding_(encoding) {}
+
+    const std::filesystem::path& path() const { return out_.path(); }
+
+    // Markup.
+    void text(std::string_view s) { out_.text(s); }
+    void integer(std::int64_t value) { out_.integer(value); }
+    void number(double value) { out_.number(value); }
+
+    // Opens the document: <?xml?> and <VTKFile type="..."> with the attributes of the encoding.
+    void begin_document(std::string_view type) {
+        text("<?xml version=\"1.0\"?>\n<VTKFile type=\"");
+        text(type);
+        if (encoding_ == VtkEncoding::ascii) {
+            text("\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
+            return;
+        }
+        // Version 1.0 is what VTK writes for 64-bit headers (0.1 files have 32-bit ones).
+        text("\" version=\"1.0\" byte_order=\"");
+        text(std::endian::native == std::endian::little ? "LittleEndian" : "BigEndian");
+        text("\" header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\">\n");
     }
-    return value;
-}
 
-void begin_array(AtomicTextFile& out, std::string_view type, std::string_view name,
-                 int components) {
-    out.text("        <DataArray type=\"");
-    out.text(type);
-    out.text("\" Name=\"");
-    out.text(name);
-    out.text("\"");
-    if (components != 1) {
-        out.text(" NumberOfComponents=\"");
-        out.integer(components);
-        out.text("\"");
+    // A DataArray of value type T (double, float, std::int64_t, std::int32_t) and `components`
+    // values per tuple; ascii puts `per_line` values on each line of text.
+    template <class T>
+    void begin_array(std::string_view name, int components, std::size_t per_line) {
+        array_name_ = name;
+        components_ = static_cast<std::size_t>(components);
+        per_line_ = per_line;
+        values_ = 0;
+        word_size_ = sizeof(T);
+        text("        <DataArray type=\"");
+        text(vtk_type_name<T>());
+        text("\" Name=\"");
+        text(name);
+        text("\"");
+        if (components != 1) {
+            text(" NumberOfComponents=\"");
+            integer(components);
+            text("\"");
+        }
+        if (encoding_ == VtkEncoding::ascii) {
+            text(" format=\"ascii\">\n");
+            return;
+        }
+        // The arrays before this one are complete, so its data start where theirs end.
+        text(" format=\"appended\" offset=\"");
+        integer(static_cast<std::int64_t>(appended_.size()));
+        text("\"/>\n");
+        block_.clear();
+        blocks_.clear();
+        block_sizes_.clear();
     }
-    out.text(" format=\"ascii\">\n");
-}
 
-void end_array(AtomicTextFile& out) {
-    out.text("\n        </DataArray>\n");
-}
+    template <class T>
+    void value(T v) {
+        check_value(v);
+        if (encoding_ == VtkEncoding::ascii) {
+            separate();
+            append_text(v);
+        } else {
+            append_bytes(v);
+        }
+        ++values_;
+    }
 
-// One tuple per line for vectors and a few values per line for scalars keep the
-// file readable without costing more than one separator per value.
-void separator(AtomicTextFile& out, std::size_t index, std::size_t per_line) {
-    if (index == 0) return;
-    out.text(index % per_line == 0 ? "\n" : " ");
+    // The same value `count` times, formatted once (surface cell data repeat a particle's value
+    // over its triangles).
+    template <class T>
+    void repeat(T v, std::size_t count) {
+        check_value(v);
+        if constexpr (std::is_floating_point_v<T>) v = v == T{0} ? T{0} : v;  // no "-0" text
+        if (encoding_ == VtkEncoding::ascii) {
+            char digits[32];
+            const auto end = std::to_chars(digits, digits + sizeof digits, v).ptr;
+            const std::string_view formatted(digits, static_cast<std::size_t>(end - digits));
+            for (std::size_t k = 0; k < count; ++k, ++values_) {
+                separate();
+                text(formatted);
+            }
+        } else {
+            for (std::size_t k = 0; k < count; ++k, ++values_) append_bytes(v);
+        }
+    }
+
+    void end_array() {
+        if (encoding_ == VtkEncoding::ascii) {
+            text("\n        </DataArray>\n");
+            return;
+        }
+        if (!block_.empty()) compress_block();
+        // The compressed-block header, as vtkXMLWriter::CreateCompressionHeader lays it out.
+        const std::uint64_t total = static_cast<std::uint64_t>(values_) * word_size_;
+        append_header_word(block_sizes_.size());
+        append_header_word(block_size);
+        append_header_word(total % block_size);
+        for (const std::uint64_t size : block_sizes_) append_header_word(size);
+        appended_ += blocks_;
+    }
+
+    // Closes the document (appending the binary data) and renames the file into place.
+    void end_document_and_commit() {
+        if (encoding_ == VtkEncoding::binary) {
+            // VTK's reader takes the data to start after the first "_" of the element's content.
+            text("  <AppendedData encoding=\"raw\">\n   _");
+            text(appended_);
+            text("\n  </AppendedData>\n");
+        }
+        text("</VTKFile>\n");
+        out_.commit();
+    }
+
+  private:
+    // VTK's default block size; a multiple of every word size, so no value straddles two blocks.
+    static constexpr std::size_t block_size = 32768;
+    // zlib's fastest level: on 10,000 cylinders in random poses it makes files as small as the
+    // default level 6 does (surfaces 10.5 MB against 10.6 MB: the positions' low bits do not
+    // compress at any level, the connectivity does at every one) in about a third of the time.
+    static constexpr int compression_level = Z_BEST_SPEED;
+
+    // VTK's ASCII reader rejects "nan"/"inf" and with them the whole file, so refuse them here
+    // with enough context to find the culprit. A value of another type than the array's would
+    // shift every later byte of the binary data.
+    template <class T>
+    void check_value(T v) const {
+        if (sizeof(T) != word_size_) {
+            throw std::logic_error("a " + std::to_string(sizeof(T)) + "-byte value in array " +
+                                   array_name_ + " of " + std::to_string(word_size_) +
+                                   "-byte values");
+        }
+        if constexpr (std::is_floating_point_v<T>) {
+            if (!std::isfinite(v)) {
+                throw std::domain_error("non-finite value in array " + array_name_ + " at tuple " +
+                                        std::to_string(values_ / components_) + " of " +
+                                        path().string());
+            }
+        }
+    }
+
+    // One tuple per line for vectors and a few values per line for scalars keep the file
+    // readable without costing more than one separator per value.
+    void separate() {
+        if (values_ == 0) return;
+        text(values_ % per_line_ == 0 ? "\n" : " ");
+    }
+
+    template <class T>
+    void append_text(T v) {
+        if constexpr (std::is_floating_point_v<T>) {
+            out_.number(v);
+        } else {
+            out_.integer(v);
+        }
+    }
+
+    // Negative zero is stored as 0, as the text has it, so that both encodings hold the same bits.
+    template <class T>
+    void append_bytes(T v) {
+        if constexpr (std::is_floating_point_v<T>) v = v == T{0} ? T{0} : v;
+        char bytes[sizeof(T)];
+        std::memcpy(bytes, &v, sizeof(T));
+        block_.append(bytes, sizeof(T));
+        if (block_.size() == block_size) compress_block();
+    }
+
+    void append_header_word(std::uint64_t word) {
+        char bytes[sizeof word];
+        std::memcpy(bytes, &word, sizeof word);
+        appended_.append(bytes, sizeof word);
+    }
+
+    void compress_block() {
+        uLongf compressed_size = compressBound(static_cast<uLong>(block_.size()));
+        const std::size_t start = blocks_.size();
+        blocks_.resize(start + compressed_size);
+        const int status =
+            compress2(reinterpret_cast<Bytef*>(blocks_.data() + start), &compressed_size,
+                      reinterpret_cast<const Bytef*>(block_.data()),
+                      static_cast<uLong>(block_.size()), compression_level);
+        if (status != Z_OK) {
+            throw std::runtime_error("zlib compress2 failed (" + std::to_string(status) +
+                                     ") for array " + array_name_ + " of " + path().string());
+        }
+        blocks_.resize(start + compressed_size);
+        block_sizes_.push_back(compressed_size);
+        block_.clear();
+    }
+
+    AtomicFile out_;
+    VtkEncoding encoding_;
+    // The array being written.
+    std::string array_name_;
+    std::size_t components_ = 1;
+    std::size_t per_line_ = 1;
+    std::size_t values_ = 0;
+    std::size_t word_size_ = 1;
+    // binary: the uncompressed block being filled, the array's compressed blocks and their sizes,
+    // and every finished array's header and blocks.
+    std::string block_;
+    std::string blocks_;
+    std::vector<std::uint64_t> block_sizes_;
+    std::string appended_;
+};
+
+template <class Get>
+void write_scalar_float64(VtkXmlFile& out, std::string_view name, std::size_t count, Get get) {
+    out.begin_array<double>(name, 1, 6);
+    for (std::size_t k = 0; k < count; ++k) out.value(static_cast<double>(get(k)));
+    out.end_array();
 }
 
 template <class Get>
-void write_scalar_float64(AtomicTextFile& out, std::string_view name, std::size_t count, Get get) {
-    begin_array(out, "Float64", name, 1);
+void write_vector_float64(VtkXmlFile& out, std::string_view name, std::size_t count, Get get) {
+    out.begin_array<double>(name, 3, 3);
     for (std::size_t k = 0; k < count; ++k) {
-        separator(out, k, 6);
-        out.number(finite(static_cast<double>(get(k)), out, name, k));
-    }
-    end_array(out);
-}
-
-template <class Get>
-void write_vector_float64(AtomicTextFile& out, std::string_view name, std::size_t count, Get get) {
-    begin_array(out, "Float64", name, 3);
-    for (std::size_t k = 0; k < count; ++k) {
-        separator(out, k, 1);
         const Vec3 v = get(k);
-        out.number(finite(v.x, out, name, k));
-        out.text(" ");
-        out.number(finite(v.y, out, name, k));
-        out.text(" ");
-        out.number(finite(v.z, out, name, k));
+        out.value(v.x);
+        out.value(v.y);
+        out.value(v.z);
     }
-    end_array(out);
+    out.end_array();
 }
 
-template <class Get>
-void write_integers(AtomicTextFile& out, std::string_view type, std::string_view name,
-                    std::size_t count, Get get) {
-    begin_array(out, type, name, 1);
-    for (std::size_t k = 0; k < count; ++k) {
-        separator(out, k, 12);
-        out.integer(static_cast<std::int64_t>(get(k)));
+template <class T, class Get>
+void write_integers(VtkXmlFile& out, std::string_view name, std::size_t count, Get get) {
+    out.begin_array<T>(name, 1, 12);
+    for (std::size_t k = 0; k < count; ++k) out.value(static_cast<T>(get(k)));
+    out.end_array();
+}
+
+// Field data stay ASCII in both encodings: one value and a short table, readable with `head`.
+void write_time_value(VtkXmlFile& out, double time) {
+    if (!std::isfinite(time)) {
+        throw std::domain_error("non-finite value in array TimeValue at tuple 0 of " +
+                                out.path().string());
     }
-    end_array(out);
-}
-
-void write_xml_header(AtomicTextFile& out, std::string_view type) {
-    out.text("<?xml version=\"1.0\"?>\n<VTKFile type=\"");
-    out.text(type);
-    out.text("\" version=\"0.1\" byte_order=\"LittleEndian\">\n");
-}
-
-void write_time_value(AtomicTextFile& out, double time) {
     out.text(
-        "        <DataArray type=\"Float64\" Name=\"TimeValue\" "
-        "NumberOfTuples=\"1\" "
+        "        <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
         "format=\"ascii\">");
-    out.number(finite(time, out, "TimeValue", 0));
+    out.number(time);
     out.text("</DataArray>\n");
 }
 
-// Opens <PolyData>, its field data, and the single <Piece> with the counts VTK
-// expects.
-void begin_poly_data(AtomicTextFile& out, std::optional<double> time, std::size_t points,
+// Opens <PolyData>, its field data, and the single <Piece> with the counts VTK expects.
+void begin_poly_data(VtkXmlFile& out, std::optional<double> time, std::size_t points,
                      std::size_t verts, std::size_t lines, std::size_t polys, bool scenario_names) {
-    write_xml_header(out, "PolyData");
+    out.begin_document("PolyData");
     out.text("  <PolyData>\n");
     if (time || scenario_names) {
         out.text("    <FieldData>\n");
         if (time) write_time_value(out, *time);
         if (scenario_names) {
-            // VTK writes ASCII string arrays as the byte values of each string, each
-            // ended by 0.
+            // VTK writes ASCII string arrays as the byte values of each string, each ended by 0.
             out.text(
-                "        <DataArray type=\"String\" Name=\"scenario_names\" "
-                "NumberOfTuples=\"");
+                "        <DataArray type=\"String\" Name=\"scenario_names\" NumberOfTuples=\"");
             out.integer(scenario_count);
             out.text("\" format=\"ascii\">\n");
             for (int code = 0; code < scenario_count; ++code) {
@@ -228,20 +399,22 @@ void begin_poly_data(AtomicTextFile& out, std::optional<double> time, std::size_
     out.text("\">\n");
 }
 
-void end_poly_data(AtomicTextFile& out) {
-    out.text("    </Piece>\n  </PolyData>\n</VTKFile>\n");
+void end_poly_data(VtkXmlFile& out) {
+    out.text("    </Piece>\n  </PolyData>\n");
+    out.end_document_and_commit();
 }
 
-// Connectivity and end offsets (VTK XML offsets are one past each cell, without
-// a leading 0) of `cells` cells of `corners` consecutive points each.
-void write_cells(AtomicTextFile& out, std::string_view element, std::size_t cells,
+// Connectivity and end offsets (VTK XML offsets are one past each cell, without a leading 0) of
+// `cells` cells of `corners` consecutive points each.
+void write_cells(VtkXmlFile& out, std::string_view element, std::size_t cells,
                  std::size_t corners) {
     out.text("      <");
     out.text(element);
     out.text(">\n");
-    write_integers(out, "Int64", "connectivity", cells * corners, [](std::size_t k) { return k; });
-    write_integers(out, "Int64", "offsets", cells,
-                   [corners](std::size_t k) { return (k + 1) * corners; });
+    write_integers<std::int64_t>(out, "connectivity", cells * corners,
+                                 [](std::size_t k) { return k; });
+    write_integers<std::int64_t>(out, "offsets", cells,
+                                 [corners](std::size_t k) { return (k + 1) * corners; });
     out.text("      </");
     out.text(element);
     out.text(">\n");
@@ -286,13 +459,13 @@ Vec3 particle_velocity(const ParticleFrameView& view, std::size_t k) {
 Vec3 particle_angular_velocity(const ParticleFrameView& view, std::size_t k) {
     return view.angular_velocity.empty() ? Vec3{} : view.angular_velocity[k];
 }
-// Normalised first, so that a quaternion that has drifted slightly off unit
-// length still draws a cylinder of the right shape.
+// Normalised first, so that a quaternion that has drifted slightly off unit length still draws a
+// cylinder of the right shape.
 Quat particle_orientation(const ParticleFrameView& view, std::size_t k) {
     return normalized(view.orientation[k]);
 }
 
-void escape_xml_attribute(AtomicTextFile& out, std::string_view value) {
+void escape_xml_attribute(VtkXmlFile& out, std::string_view value) {
     for (const char c : value) {
         switch (c) {
             case '&':
@@ -318,6 +491,17 @@ void escape_xml_attribute(AtomicTextFile& out, std::string_view value) {
 
 }  // namespace
 
+std::string_view vtk_encoding_name(VtkEncoding encoding) {
+    return encoding == VtkEncoding::ascii ? "ascii" : "binary";
+}
+
+std::optional<VtkEncoding> parse_vtk_encoding(std::string_view name) {
+    for (const VtkEncoding encoding : {VtkEncoding::binary, VtkEncoding::ascii}) {
+        if (name == vtk_encoding_name(encoding)) return encoding;
+    }
+    return std::nullopt;
+}
+
 double axis_elevation_degrees(Vec3 axis) {
     const double a_z = std::clamp(normalized(axis).z, -1.0, 1.0);
     return std::asin(a_z) * (180.0 / std::numbers::pi);
@@ -328,16 +512,14 @@ double axis_angle_to_horizontal_degrees(Vec3 axis) {
 }
 
 void write_particles_vtp(const std::filesystem::path& path, const ParticleFrameView& view,
-                         double time) {
+                         double time, VtkEncoding encoding) {
     check_view(view, path);
     const std::size_t n = view.size();
-    AtomicTextFile out(path);
+    VtkXmlFile out(path, encoding);
     begin_poly_data(out, time, n, n, 0, 0, false);
 
-    out.text(
-        "      <PointData Scalars=\"absolute_theta_z_deg\" "
-        "Vectors=\"velocity\">\n");
-    write_integers(out, "Int64", "id", n, [&](std::size_t k) { return particle_id(view, k); });
+    out.text("      <PointData Scalars=\"absolute_theta_z_deg\" Vectors=\"velocity\">\n");
+    write_integers<std::int64_t>(out, "id", n, [&](std::size_t k) { return particle_id(view, k); });
     write_vector_float64(out, "velocity", n,
                          [&](std::size_t k) { return particle_velocity(view, k); });
     write_vector_float64(out, "angular_velocity", n,
@@ -345,19 +527,16 @@ void write_particles_vtp(const std::filesystem::path& path, const ParticleFrameV
     write_vector_float64(out, "axis", n, [&](std::size_t k) {
         return normalized(body_z(particle_orientation(view, k)));
     });
-    begin_array(out, "Float64", "orientation", 4);
+    out.begin_array<double>("orientation", 4, 4);
     for (std::size_t k = 0; k < n; ++k) {
-        separator(out, k, 1);
         const Quat q = particle_orientation(view, k);
-        const double components[4] = {q.w, q.x, q.y, q.z};
-        for (std::size_t c = 0; c < 4; ++c) {
-            if (c != 0) out.text(" ");
-            out.number(finite(components[c], out, "orientation", k));
-        }
+        out.value(q.w);
+        out.value(q.x);
+        out.value(q.y);
+        out.value(q.z);
     }
-    end_array(out);
-    // Extents along body x, y, z: what a glyph of a unit cylinder along z is
-    // scaled by.
+    out.end_array();
+    // Extents along body x, y, z: what a glyph of a unit cylinder along z is scaled by.
     write_vector_float64(out, "size", n, [&](std::size_t k) {
         const double diameter = 2.0 * view.radius[k];
         return Vec3{diameter, diameter, view.length[k]};
@@ -379,11 +558,10 @@ void write_particles_vtp(const std::filesystem::path& path, const ParticleFrameV
     out.text("      </Points>\n");
     write_cells(out, "Verts", n, 1);
     end_poly_data(out);
-    out.commit();
 }
 
 void write_particle_surfaces_vtp(const std::filesystem::path& path, const ParticleFrameView& view,
-                                 int segments, std::optional<double> time) {
+                                 int segments, std::optional<double> time, VtkEncoding encoding) {
     check_view(view, path);
     if (segments < 3) {
         throw std::invalid_argument("surface segments must be >= 3, got " +
@@ -402,21 +580,17 @@ void write_particle_surfaces_vtp(const std::filesystem::path& path, const Partic
         sines[k] = std::sin(phi);
     }
 
-    AtomicTextFile out(path);
+    VtkXmlFile out(path, encoding);
     begin_poly_data(out, time, n * points_per_particle, 0, 0, n * triangles_per_particle, false);
 
-    // Per particle: bottom ring 0..s-1 (body z = -L/2), top ring s..2s-1, then
-    // the bottom and top face centres; angles increase counter-clockwise seen
-    // from +body z.
+    // Per particle: bottom ring 0..s-1 (body z = -L/2), top ring s..2s-1, then the bottom and top
+    // face centres; angles increase counter-clockwise seen from +body z.
     out.text("      <Points>\n");
-    begin_array(out, "Float32", "Points", 3);
-    const auto point = [&](Vec3 p, std::size_t particle) {
-        out.number(finite(static_cast<float>(p.x), out, "Points", particle));
-        out.text(" ");
-        out.number(finite(static_cast<float>(p.y), out, "Points", particle));
-        out.text(" ");
-        out.number(finite(static_cast<float>(p.z), out, "Points", particle));
-        out.text("\n");
+    out.begin_array<float>("Points", 3, 3);
+    const auto point = [&](Vec3 p) {
+        out.value(static_cast<float>(p.x));
+        out.value(static_cast<float>(p.y));
+        out.value(static_cast<float>(p.z));
     };
     for (std::size_t i = 0; i < n; ++i) {
         const Quat q = particle_orientation(view, i);
@@ -425,24 +599,21 @@ void write_particle_surfaces_vtp(const std::filesystem::path& path, const Partic
         const Vec3 half_axis = 0.5 * view.length[i] * body_z(q);
         const Vec3 bottom = view.position[i] - half_axis;
         const Vec3 top = view.position[i] + half_axis;
-        for (std::size_t k = 0; k < s; ++k) point(bottom + cosines[k] * u + sines[k] * v, i);
-        for (std::size_t k = 0; k < s; ++k) point(top + cosines[k] * u + sines[k] * v, i);
-        point(bottom, i);
-        point(top, i);
+        for (std::size_t k = 0; k < s; ++k) point(bottom + cosines[k] * u + sines[k] * v);
+        for (std::size_t k = 0; k < s; ++k) point(top + cosines[k] * u + sines[k] * v);
+        point(bottom);
+        point(top);
     }
-    out.text("        </DataArray>\n      </Points>\n");
+    out.end_array();
+    out.text("      </Points>\n");
 
-    // Triangles wound counter-clockwise seen from outside, so their normals point
-    // outward.
+    // Triangles wound counter-clockwise seen from outside, so their normals point outward.
     out.text("      <Polys>\n");
-    begin_array(out, "Int64", "connectivity", 1);
+    out.begin_array<std::int64_t>("connectivity", 1, 3);
     const auto triangle = [&](std::size_t a, std::size_t b, std::size_t c) {
-        out.integer(static_cast<std::int64_t>(a));
-        out.text(" ");
-        out.integer(static_cast<std::int64_t>(b));
-        out.text(" ");
-        out.integer(static_cast<std::int64_t>(c));
-        out.text("\n");
+        out.value(static_cast<std::int64_t>(a));
+        out.value(static_cast<std::int64_t>(b));
+        out.value(static_cast<std::int64_t>(c));
     };
     for (std::size_t i = 0; i < n; ++i) {
         const std::size_t base = i * points_per_particle;
@@ -458,53 +629,34 @@ void write_particle_surfaces_vtp(const std::filesystem::path& path, const Partic
             triangle(top_centre, t0, t1);
         }
     }
-    out.text("        </DataArray>\n");
-    write_integers(out, "Int64", "offsets", n * triangles_per_particle,
-                   [](std::size_t k) { return 3 * (k + 1); });
+    out.end_array();
+    write_integers<std::int64_t>(out, "offsets", n * triangles_per_particle,
+                                 [](std::size_t k) { return 3 * (k + 1); });
     out.text("      </Polys>\n");
 
     out.text("      <CellData Scalars=\"absolute_theta_z_deg\">\n");
-    begin_array(out, "Int64", "id", 1);
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::int64_t id = particle_id(view, i);
-        for (std::size_t k = 0; k < triangles_per_particle; ++k) {
-            separator(out, k, 12);
-            out.integer(id);
-        }
-        out.text("\n");
-    }
-    out.text("        </DataArray>\n");
+    out.begin_array<std::int64_t>("id", 1, 12);
+    for (std::size_t i = 0; i < n; ++i) out.repeat(particle_id(view, i), triangles_per_particle);
+    out.end_array();
     for (const bool absolute : {false, true}) {
-        const char* name = absolute ? "absolute_theta_z_deg" : "theta_z_deg";
-        begin_array(out, "Float32", name, 1);
+        out.begin_array<float>(absolute ? "absolute_theta_z_deg" : "theta_z_deg", 1, 12);
         for (std::size_t i = 0; i < n; ++i) {
-            // The shortest float text is short for this value; format it once, repeat
-            // the bytes.
-            char digits[32];
             const Vec3 axis = body_z(particle_orientation(view, i));
-            const auto theta = static_cast<float>(absolute ? axis_angle_to_horizontal_degrees(axis)
-                                                           : axis_elevation_degrees(axis));
-            const auto end =
-                std::to_chars(digits, digits + sizeof digits, finite(theta, out, name, i)).ptr;
-            const std::string_view text(digits, static_cast<std::size_t>(end - digits));
-            for (std::size_t k = 0; k < triangles_per_particle; ++k) {
-                separator(out, k, 12);
-                out.text(text);
-            }
-            out.text("\n");
+            const double theta =
+                absolute ? axis_angle_to_horizontal_degrees(axis) : axis_elevation_degrees(axis);
+            out.repeat(static_cast<float>(theta), triangles_per_particle);
         }
-        out.text("        </DataArray>\n");
+        out.end_array();
     }
     out.text("      </CellData>\n");
     end_poly_data(out);
-    out.commit();
 }
 
 void write_contacts_vtp(const std::filesystem::path& path, const ContactFrameView& view,
-                        double time) {
+                        double time, VtkEncoding encoding) {
     check_view(view, path);
     const std::size_t m = view.size();
-    AtomicTextFile out(path);
+    VtkXmlFile out(path, encoding);
     begin_poly_data(out, time, 2 * m, 0, m, 0, true);
 
     out.text("      <CellData Scalars=\"fn\" Vectors=\"tangential_force\">\n");
@@ -516,10 +668,10 @@ void write_contacts_vtp(const std::filesystem::path& path, const ContactFrameVie
         return std::sqrt(fn * fn + norm_squared(view.tangential_force[k]));
     });
     write_scalar_float64(out, "overlap", m, [&](std::size_t k) { return view.overlap[k]; });
-    write_integers(out, "Int32", "scenario", m,
-                   [&](std::size_t k) { return static_cast<int>(view.scenario[k]); });
-    write_integers(out, "Int64", "id_i", m, [&](std::size_t k) { return view.id_i[k]; });
-    write_integers(out, "Int64", "id_j", m, [&](std::size_t k) { return view.id_j[k]; });
+    write_integers<std::int32_t>(out, "scenario", m,
+                                 [&](std::size_t k) { return static_cast<int>(view.scenario[k]); });
+    write_integers<std::int64_t>(out, "id_i", m, [&](std::size_t k) { return view.id_i[k]; });
+    write_integers<std::int64_t>(out, "id_j", m, [&](std::size_t k) { return view.id_j[k]; });
     out.text("      </CellData>\n");
 
     out.text("      <Points>\n");
@@ -529,7 +681,6 @@ void write_contacts_vtp(const std::filesystem::path& path, const ContactFrameVie
     out.text("      </Points>\n");
     write_cells(out, "Lines", m, 2);
     end_poly_data(out);
-    out.commit();
 }
 
 void write_pvd(const std::filesystem::path& path, std::span<const PvdEntry> entries) {
@@ -539,18 +690,23 @@ void write_pvd(const std::filesystem::path& path, std::span<const PvdEntry> entr
     std::stable_sort(ordered.begin(), ordered.end(),
                      [](const PvdEntry* a, const PvdEntry* b) { return a->time < b->time; });
 
-    AtomicTextFile out(path);
-    write_xml_header(out, "Collection");
+    // Markup only, the same in either encoding.
+    VtkXmlFile out(path, VtkEncoding::ascii);
+    out.begin_document("Collection");
     out.text("  <Collection>\n");
     for (std::size_t k = 0; k < ordered.size(); ++k) {
+        if (!std::isfinite(ordered[k]->time)) {
+            throw std::domain_error("non-finite timestep of data set " + std::to_string(k) +
+                                    " of " + path.string());
+        }
         out.text("    <DataSet timestep=\"");
-        out.number(finite(ordered[k]->time, out, "timestep", k));
+        out.number(ordered[k]->time);
         out.text("\" group=\"\" part=\"0\" file=\"");
         escape_xml_attribute(out, ordered[k]->file);
         out.text("\"/>\n");
     }
-    out.text("  </Collection>\n</VTKFile>\n");
-    out.commit();
+    out.text("  </Collection>\n");
+    out.end_document_and_commit();
 }
 
 void PvdSeries::add(double time, std::string file) {
@@ -558,8 +714,7 @@ void PvdSeries::add(double time, std::string file) {
     try {
         write_pvd(path_, entries_);
     } catch (...) {
-        // Keep the list in step with the file on disk, so a retry does not list the
-        // frame twice.
+        // Keep the list in step with the file on disk, so a retry does not list the frame twice.
         entries_.pop_back();
         throw;
     }
