@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "io/vtk_writer.hpp"
+
 namespace cylpack {
 namespace {
 
@@ -77,6 +79,11 @@ TEST(ConfigDefaults, AreThePapersTable2) {
     EXPECT_EQ(config.run.threads, 0);      // all cores
 }
 
+TEST(ConfigDefaults, VtkFilesAreCompressedBinary) {
+    EXPECT_EQ(Config{}.output.vtk_encoding, "binary");
+    EXPECT_EQ(io::parse_vtk_encoding(Config{}.output.vtk_encoding), io::VtkEncoding::binary);
+}
+
 TEST(ConfigDefaults, AreValid) {
     EXPECT_TRUE(validate_config(Config{}).empty());
 }
@@ -121,6 +128,28 @@ TEST(ConfigKeys, AreUniqueAndDescribed) {
     }
 }
 
+// The allowed values of output.vtk_encoding are exactly the encodings the VTK writer knows.
+TEST(ConfigKeys, VtkEncodingChoicesAreTheWritersEncodings) {
+    const KeyDescriptor* key = find_config_key("output.vtk_encoding");
+    ASSERT_NE(key, nullptr);
+    EXPECT_EQ(key->type_name(), "string");
+    ASSERT_EQ(key->choices.size(), 2u);
+    for (const std::string_view choice : key->choices) {
+        EXPECT_TRUE(io::parse_vtk_encoding(choice).has_value()) << choice;
+    }
+    for (const io::VtkEncoding encoding : {io::VtkEncoding::binary, io::VtkEncoding::ascii}) {
+        const std::string_view name = io::vtk_encoding_name(encoding);
+        EXPECT_NE(std::find(key->choices.begin(), key->choices.end(), name), key->choices.end())
+            << name;
+    }
+    // Only this key restricts its strings.
+    for (const auto& other : config_keys()) {
+        if (other.key != key->key) {
+            EXPECT_TRUE(other.choices.empty()) << other.key;
+        }
+    }
+}
+
 TEST(ConfigKeys, RangesDescribeThemselves) {
     EXPECT_EQ(find_config_key("particles.aspect_ratio")->range.describe(), "[0.05, 20]");
     EXPECT_EQ(find_config_key("material.poisson_ratio")->range.describe(), "(-1, 0.5)");
@@ -151,6 +180,9 @@ TEST(ConfigPrinting, EveryKeyIsPrintedUnderItsTableWithAComment) {
     EXPECT_NE(text.find("# Particle density rho_p; kg/m^3, > 0\ndensity = 2500.0\n"),
               std::string::npos);
     EXPECT_NE(text.find("in (-1, 0.5)\npoisson_ratio = 0.3\n"), std::string::npos);
+    // A string key with a list of values names them.
+    EXPECT_NE(text.find("; \"binary\" or \"ascii\"\nvtk_encoding = \"binary\"\n"),
+              std::string::npos);
 }
 
 TEST(ConfigPrinting, PrintedDefaultParsesBackToTheDefault) {
@@ -169,6 +201,7 @@ TEST(ConfigPrinting, RoundTripIsExactForAwkwardValues) {
     config.insertion.initial_speed = 0.0;
     config.output.directory = "runs/\"quoted\" \\ tab\there\nnewline";
     config.output.vtk_frames = false;
+    config.output.vtk_encoding = "ascii";
     config.output.report = false;
     ASSERT_TRUE(validate_config(config).empty())
         << ::testing::PrintToString(validate_config(config));
@@ -431,6 +464,30 @@ TEST(ConfigValidation, FillRegionMustHoldAParticle) {
     expect_one_problem(
         override_problems({"insertion.fill_bottom=1.995"}),
         {"insertion.fill_bottom = 1.995 m", "box.height = 2 m (default)", "bounding diameter"});
+}
+
+TEST(ConfigValidation, VtkEncodingIsBinaryOrAscii) {
+    EXPECT_EQ(load_config(std::nullopt, {"output.vtk_encoding=ascii"}).output.vtk_encoding,
+              "ascii");
+    EXPECT_EQ(
+        parse_config("[output]\nvtk_encoding = \"binary\"\n", "case.toml").output.vtk_encoding,
+        "binary");
+    expect_one_problem(override_problems({"output.vtk_encoding=bin"}),
+                       {"--set output.vtk_encoding=bin: output.vtk_encoding = \"bin\" is not "
+                        "allowed: must be \"binary\" or \"ascii\""});
+    expect_one_problem(override_problems({"output.vtk_encoding=ASCII"}),
+                       {"output.vtk_encoding = \"ASCII\" is not allowed"});
+    expect_one_problem(problems_of("[output]\nvtk_encoding = \"xml\"\n"),
+                       {"case.toml:2:16: output.vtk_encoding = \"xml\" is not allowed: must be "
+                        "\"binary\" or \"ascii\""});
+    expect_one_problem(problems_of("[output]\nvtk_encoding = 1\n"),
+                       {"case.toml:2:", "output.vtk_encoding: expected a string, got integer 1"});
+    Config config;
+    config.output.vtk_encoding = "";
+    const auto problems = validate_config(config);
+    ASSERT_EQ(problems.size(), 1u);
+    EXPECT_TRUE(starts_with(problems.front(), "output.vtk_encoding = \"\"")) << problems.front();
+    EXPECT_NE(problems.front().find("is not allowed"), std::string::npos) << problems.front();
 }
 
 TEST(ConfigValidation, ValidateConfigNamesKeyWithoutOrigin) {

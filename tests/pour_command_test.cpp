@@ -110,17 +110,21 @@ TEST(PourCommand, NarrowBoxIsAnalysedWithTheGapsItHolds) {
 
 // The contact network frames: as many lines as contacts.csv has rows, and every pair line no
 // longer than two bounding radii (a pair across the periodic boundary is drawn to the nearest
-// image of j, not across the box: the box is 3 cm wide, a contact 1.4 cm at most). The frames are
-// zlib-compressed binary, decoded here by the test's own reader.
+// image of j, not across the box: the box is 3 cm wide, a contact 1.4 cm at most). The frames and
+// surfaces are zlib-compressed binary by default and text with output.vtk_encoding = "ascii", and
+// the same run gives the same values either way.
 TEST(PourCommand, ContactFramesAndTheSurfaceMeshAreWritten) {
+    const std::string arguments =
+        "--set particles.count=20 --set box.width_x=0.03 --set box.width_y=0.03 "
+        "--set box.height=0.12 --set run.max_time=0.25 --set output.frame_interval=0.25 "
+        "--no-report --no-analysis --threads 1 ";
     const auto directory = fresh_directory("frames");
     const auto log = directory.string() + ".out";
-    const int status = run("--set particles.count=20 --set box.width_x=0.03 --set box.width_y=0.03 "
-                           "--set box.height=0.12 --set run.max_time=0.25 "
-                           "--set output.frame_interval=0.25 --no-report --out " +
-                               directory.string(),
-                           log);
-    ASSERT_EQ(status, 0) << read_file(log);
+    ASSERT_EQ(run(arguments + "--out " + directory.string(), log), 0) << read_file(log);
+    const auto text_directory = fresh_directory("frames_ascii");
+    ASSERT_EQ(
+        run(arguments + "--set output.vtk_encoding=ascii --out " + text_directory.string(), log), 0)
+        << read_file(log);
     EXPECT_TRUE(std::filesystem::exists(directory / "surfaces.vtp"));
     const std::string pvd = read_file(directory / "contacts.pvd");
     EXPECT_NE(pvd.find("frames/contacts_000001.vtp"), std::string::npos) << pvd;
@@ -148,6 +152,37 @@ TEST(PourCommand, ContactFramesAndTheSurfaceMeshAreWritten) {
                       (a[2] - b[2]) * (a[2] - b[2]));
         EXPECT_LE(length, 2.0 * bounding_radius) << "contact line " << k;
     }
+
+    for (const char* file :
+         {"frames/particles_000001.vtp", "frames/contacts_000001.vtp", "surfaces.vtp"}) {
+        const auto binary = cylpack::reference::read_vtk_xml(directory / file);
+        const auto text = cylpack::reference::read_vtk_xml(text_directory / file);
+        EXPECT_EQ(binary.root.attribute("compressor"), "vtkZLibDataCompressor") << file;
+        EXPECT_TRUE(binary.has_appended_data) << file;
+        EXPECT_FALSE(text.has_appended_data) << file;
+        EXPECT_LT(std::filesystem::file_size(directory / file),
+                  std::filesystem::file_size(text_directory / file))
+            << file;
+        const auto& binary_piece = binary.root.child("PolyData").child("Piece");
+        const auto& text_piece = text.root.child("PolyData").child("Piece");
+        std::size_t arrays = 0;
+        for (const auto& section : binary_piece.children) {
+            for (const auto& array : section.children) {
+                const std::string& name = array.attribute("Name");
+                EXPECT_EQ(array.attribute("format"), "appended") << file << " " << name;
+                const auto& text_array = text_piece.child(section.name).array(name);
+                EXPECT_EQ(text_array.attribute("format"), "ascii") << file << " " << name;
+                const std::vector<double> decoded = cylpack::reference::array_values(binary, array);
+                EXPECT_FALSE(decoded.empty()) << file << " " << name;
+                EXPECT_EQ(decoded, cylpack::reference::array_values(text, text_array))
+                    << file << " " << name;
+                ++arrays;
+            }
+        }
+        EXPECT_GE(arrays, 5u) << file;
+    }
+    std::filesystem::remove_all(directory);
+    std::filesystem::remove_all(text_directory);
 }
 
 TEST(PourCommand, UnstableTimeStepIsRefused) {

@@ -300,7 +300,10 @@ int run_pour(const PourOptions& options) {
                         simulation.thread_count(), simulation.settling_criterion().c_str(),
                         config.run.max_time, static_cast<long long>(config.run.max_steps)));
 
-        // VTK frames every output.frame_interval of simulated time, in whole steps.
+        // VTK frames every output.frame_interval of simulated time, in whole steps. The config's
+        // validation admits only the encodings that parse_vtk_encoding knows.
+        const io::VtkEncoding vtk_encoding =
+            io::parse_vtk_encoding(config.output.vtk_encoding).value();
         const std::filesystem::path frames = directory / "frames";
         // Each frame is the particles (particles.pvd) and the contact network (contacts.pvd).
         std::optional<io::PvdSeries> series, contact_series;
@@ -311,8 +314,8 @@ int run_pour(const PourOptions& options) {
         const auto write_frame = [&](const Simulation& s) {
             const std::string name = frame_name("particles", frame_number);
             const std::string contacts = frame_name("contacts", frame_number++);
-            io::write_particles_vtp(frames / name, frame_view(s), s.time());
-            io::write_contact_frame(frames / contacts, s, s.time());
+            io::write_particles_vtp(frames / name, frame_view(s), s.time(), vtk_encoding);
+            io::write_contact_frame(frames / contacts, s, s.time(), vtk_encoding);
             series->add(s.time(), "frames/" + name);
             contact_series->add(s.time(), "frames/" + contacts);
         };
@@ -407,7 +410,8 @@ int run_pour(const PourOptions& options) {
         // The packing as ParaView draws it best: each cylinder a closed triangle surface.
         if (config.output.surface_mesh)
             io::write_particle_surfaces_vtp(directory / "surfaces.vtp", frame_view(simulation),
-                                            io::default_surface_segments, simulation.time());
+                                            io::default_surface_segments, simulation.time(),
+                                            vtk_encoding);
 
         io::write_file_atomic(directory / "packing.csv", io::packing_csv(simulation));
         io::write_file_atomic(directory / "contacts.csv", io::contacts_csv(simulation));

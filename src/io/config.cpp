@@ -45,6 +45,9 @@ using I = InsertionConfig;
 using S = SettlingConfig;
 using O = OutputConfig;
 
+// The values of output.vtk_encoding, as io::vtk_encoding_name spells them (checked by the tests).
+constexpr std::string_view vtk_encoding_choices[] = {"binary", "ascii"};
+
 // The table of every key, in the order `cylpack config` prints them.
 const std::array key_table{
     KeyDescriptor{"particles.count", "-", "Number of cylinders poured", positive, "",
@@ -145,6 +148,11 @@ const std::array key_table{
                   field<&C::output, &O::directory>()},
     KeyDescriptor{"output.vtk_frames", "-", "Write VTK frames of the particles for ParaView",
                   unbounded, "", field<&C::output, &O::vtk_frames>()},
+    KeyDescriptor{"output.vtk_encoding", "-",
+                  "Encoding of the VTK files (frames and surfaces): \"binary\" = zlib-compressed "
+                  "raw binary appended data, as ParaView writes them, 3 (frames) to 6 (surfaces) "
+                  "times smaller; \"ascii\" = text that any XML parser reads and a diff compares",
+                  unbounded, "", field<&C::output, &O::vtk_encoding>(), vtk_encoding_choices},
     KeyDescriptor{"output.frame_interval", "s", "Simulated time between VTK frames", positive, "",
                   field<&C::output, &O::frame_interval>()},
     KeyDescriptor{"output.surface_mesh", "-",
@@ -306,6 +314,16 @@ std::string describe_node(const toml::node& node) {
 std::string range_text(const NumericRange& range) {
     const std::string text = range.describe();
     return (text.front() == '[' || text.front() == '(' ? "in " : "") + text;
+}
+
+// "\"binary\" or \"ascii\"": the allowed values of a string key, as TOML strings.
+std::string choices_text(std::span<const std::string_view> choices) {
+    std::string text;
+    for (std::size_t k = 0; k < choices.size(); ++k) {
+        if (k > 0) text += k + 1 == choices.size() ? " or " : ", ";
+        text += toml_string(choices[k]);
+    }
+    return text;
 }
 
 std::string article(std::string_view type_name) {
@@ -576,6 +594,16 @@ std::vector<std::string> validate(const Config& config, const Origins& origins) 
                 out_of_range.push_back(key.key);
                 continue;
             }
+        } else if (const auto* text = std::get_if<FieldAccess<std::string>>(&key.field)) {
+            const std::string& chosen = text->read(config);
+            if (!key.choices.empty() &&
+                std::find(key.choices.begin(), key.choices.end(), chosen) == key.choices.end()) {
+                problems.push_back(prefix(origins, key.key) + std::string(key.key) + " = " +
+                                   value_text(origins, key.key, config) +
+                                   " is not allowed: must be " + choices_text(key.choices));
+                out_of_range.push_back(key.key);
+            }
+            continue;
         } else {
             continue;
         }
@@ -790,6 +818,8 @@ std::string to_toml(const Config& config) {
                 out += "; " +
                        (key.unit == "-" ? std::string("dimensionless") : std::string(key.unit)) +
                        ", " + bounds;
+            } else if (!key.choices.empty()) {
+                out += "; " + choices_text(key.choices);
             }
             out += "\n" + std::string(key.name()) + " = " + toml_value(key, config) + "\n";
         }

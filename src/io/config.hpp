@@ -86,10 +86,11 @@ struct SettlingConfig {
 struct OutputConfig {
     std::string directory;  // empty = runs/<timestamp>
     bool vtk_frames = true;
-    double frame_interval = 0.1;  // s of simulated time between VTK frames
-    bool surface_mesh = true;     // settled packing as a triangulated cylinder surface
-    bool analysis = true;         // `cylpack analyze` at the end of a run
-    bool report = true;           // `cylpack report` at the end of a run
+    std::string vtk_encoding = "binary";  // of the .vtp files: "binary" (zlib) or "ascii"
+    double frame_interval = 0.1;          // s of simulated time between VTK frames
+    bool surface_mesh = true;             // settled packing as a triangulated cylinder surface
+    bool analysis = true;                 // `cylpack analyze` at the end of a run
+    bool report = true;                   // `cylpack report` at the end of a run
 
     bool operator==(const OutputConfig&) const = default;
 };
@@ -150,6 +151,7 @@ struct KeyDescriptor {
     NumericRange range;        // numeric keys only
     std::string_view reason;   // why the range is what it is; empty when obvious
     Field field;
+    std::span<const std::string_view> choices = {};  // string keys: the allowed values; empty = any
 
     std::string_view table() const { return key.substr(0, key.find('.')); }
     std::string_view name() const { return key.substr(key.find('.') + 1); }

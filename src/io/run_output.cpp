@@ -83,7 +83,8 @@ std::string contacts_csv(const Simulation& s) {
     return out;
 }
 
-void write_contact_frame(const std::filesystem::path& path, const Simulation& s, double time) {
+void write_contact_frame(const std::filesystem::path& path, const Simulation& s, double time,
+                         VtkEncoding encoding) {
     std::vector<std::int64_t> id_i, id_j;
     std::vector<Vec3> start, end, tangential;
     std::vector<double> normal_force, overlap;
@@ -117,7 +118,7 @@ void write_contact_frame(const std::filesystem::path& path, const Simulation& s,
     view.tangential_force = tangential;
     view.overlap = overlap;
     view.scenario = scenario;
-    write_contacts_vtp(path, view, time);
+    write_contacts_vtp(path, view, time, encoding);
 }
 
 double crude_solid_fraction(const Simulation& s) {

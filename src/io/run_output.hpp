@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "engine/simulation.hpp"
+#include "io/vtk_writer.hpp"
 
 namespace cylpack::io {
 
@@ -32,7 +33,7 @@ std::string contacts_csv(const Simulation& simulation);
 // the centre of i to the nearest periodic image of j's centre in x and y, a floor contact from
 // the centre to its contact point. time in s.
 void write_contact_frame(const std::filesystem::path& path, const Simulation& simulation,
-                         double time);
+                         double time, VtkEncoding encoding = VtkEncoding::binary);
 
 // Solid fraction N V / (A H_bed), crude: H_bed is the top of the highest particle (centre
 // height plus its support extent along z), A the box floor area. The analysis issue computes
