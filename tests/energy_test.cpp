@@ -138,21 +138,142 @@ double pour_drift(double aspect_ratio, int seed, double time_step) {
     return 100.0 * (total_energy(s) - start) / potential;
 }
 
-double median_of_three(double a, double b, double c) {
-    return std::max(std::min(a, b), std::min(std::max(a, b), c));
-}
-
 // Before the energy-consistent contact this pour gained 42 % (L/D 1) and 49 % (L/D 0.25) of its
-// potential energy by 0.35 s. What remains is mostly where the depth's minimiser moves from one
-// local minimum of the directional overlap to another (a kink of the potential, crossed with an
-// O(dt) error; docs/contact_point.md): hence bounds on each seed and on the median.
+// potential energy by 0.35 s. Now it stays within 1.5 % at the automatic step for every seed
+// and within 0.5 % at half of it (measured here 0.26 / 0.17 / 0.79 % and 0.31 / 0.22 / 0.02 % at
+// L/D 1). It does not fall 4-fold with the step as single collisions do
+// (SingleCollisionsErrIsSecondOrderInTheStep): where the minimiser moves between two minima of
+// the directional overlap the potential is continuous but has a concave kink, which velocity
+// Verlet crosses with an O(dt) error of either sign, and a pour crosses many
+// (docs/contact_point.md, "What is not yet smooth").
 TEST(EnergyConservation, UndampedPoursKeepTheirEnergy) {
     for (const double aspect_ratio : {1.0, 0.25}) {
-        std::vector<double> drift;
-        for (const int seed : {21, 22, 23}) drift.push_back(std::fabs(pour_drift(aspect_ratio, seed, 0.0)));
-        for (const double d : drift) EXPECT_LT(d, 1.5) << aspect_ratio;
-        EXPECT_LT(median_of_three(drift[0], drift[1], drift[2]), 0.5) << aspect_ratio;
+        const double dt = choose_time_step(pour_config(aspect_ratio, 21, 0.0)).time_step;
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_LT(std::fabs(pour_drift(aspect_ratio, 21 + k, dt)), 1.5)
+                << "L/D " << aspect_ratio << " seed " << 21 + k;
+            EXPECT_LT(std::fabs(pour_drift(aspect_ratio, 21 + k, 0.5 * dt)), 0.5)
+                << "L/D " << aspect_ratio << " seed " << 21 + k;
+        }
     }
+}
+
+// With the contact damping on (Table 2: mu_n = mu_t = 0.3, friction on) the same pour may only
+// lose energy: the total never rises above its start by more than the undamped pours' band at
+// this step (1.5 % of the starting potential energy), checked at every step.
+TEST(EnergyConservation, DampedPourNeverGainsBeyondTheUndampedBand) {
+    Config config = pour_config(1.0, 21, 0.0);
+    config.material = MaterialConfig{};
+    config.material.flat_smoothing = 1.0;
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.kinetic_energy_threshold = 0.0;
+    Simulation s(settings);
+    s.insert_particles(config);
+    s.compute_forces();
+    double potential = 0.0;
+    for (std::size_t p = 0; p < s.size(); ++p)
+        potential += s.inertias()[p].mass * 9.81 * s.positions()[p].z;
+    const double start = total_energy(s);
+    double highest = -HUGE_VAL;
+    while (s.time() < 0.35) {
+        s.step();
+        highest = std::max(highest, 100.0 * (total_energy(s) - start) / potential);
+    }
+    EXPECT_LT(highest, 1.5);
+    EXPECT_LT(100.0 * (total_energy(s) - start) / potential, -50.0);  // the damping did act
+}
+
+// A dense cluster without gravity or floor: 36 cylinders of L/D 0.5 or 2 inserted at random in a
+// 40 mm periodic cell 70 mm high (25 % solid, near random insertion's limit) with speeds up to
+// 1 m/s, undamped and frictionless, for 0.2 s (> 100 collision times; the cluster spreads, so
+// ~4,000 contact-steps): the total energy drifts by less than 0.5 % of the
+// initial kinetic energy, and falls more than 3-fold at half the step (measured 0.038 -> 0.0003 %
+// at L/D 0.5, 0.18 -> 0.008 % at L/D 2).
+double cluster_drift(double aspect_ratio, double step_fraction) {
+    Config config;
+    config.particles.count = 36;
+    config.particles.aspect_ratio = aspect_ratio;
+    config.box.width_x = config.box.width_y = 0.04;
+    config.box.height = 0.07;
+    config.insertion.initial_speed = 1.0;
+    config.material.normal_damping = config.material.tangential_damping = 0.0;
+    config.material.sliding_friction = config.material.rolling_friction = 0.0;
+    config.material.flat_smoothing = 1.0;
+    config.settling.local_damping = 0.0;
+    config.run.threads = 1;
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.time_step *= step_fraction;
+    settings.kinetic_energy_threshold = 0.0;
+    settings.gravity = {};
+    settings.floor = false;
+    Simulation s(settings);
+    s.insert_particles(config);
+    s.compute_forces();
+    const double start = total_energy(s);
+    std::int64_t contact_steps = 0;
+    while (s.time() < 0.2) {
+        s.step();
+        contact_steps += static_cast<std::int64_t>(s.pair_contacts().size());
+    }
+    EXPECT_GT(contact_steps, 3000 / step_fraction);
+    return 100.0 * std::fabs(total_energy(s) - start) / start;
+}
+
+TEST(EnergyConservation, DenseClusterKeepsItsEnergy) {
+    for (const double aspect_ratio : {0.5, 2.0}) {
+        const double coarse = cluster_drift(aspect_ratio, 1.0);
+        const double fine = cluster_drift(aspect_ratio, 0.5);
+        EXPECT_LT(coarse, 0.5) << aspect_ratio;
+        EXPECT_GT(coarse / fine, 3.0) << aspect_ratio << ": " << coarse << " " << fine;
+    }
+}
+
+// One cylinder (L/D 1) dropped from 0.1 m on the floor at a random orientation and spin,
+// undamped and frictionless, bouncing, rocking and rolling for 1 s: its energy drift, over six
+// seeds, falls with the step as velocity Verlet's O(dt^2) does (measured medians 0.29 % at the
+// automatic step, 0.032 % at half of it; largest 0.67 %). Before the energy-consistent contact one seed in six
+// gained 11.7 %, at the kink where the deepest point jumped between rims.
+double bounce_drift(int seed, double time_step) {
+    Config config;
+    config.particles.count = 1;
+    config.box.width_x = config.box.width_y = 0.05;
+    config.box.height = 0.1;
+    config.material.normal_damping = config.material.tangential_damping = 0.0;
+    config.material.sliding_friction = config.material.rolling_friction = 0.0;
+    config.material.flat_smoothing = 1.0;
+    config.settling.local_damping = 0.0;
+    config.run.seed = seed;
+    config.run.threads = 1;
+    config.run.time_step = time_step;
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.kinetic_energy_threshold = 0.0;
+    Simulation s(settings);
+    s.insert_particles(config);
+    s.compute_forces();
+    const double potential = s.inertias()[0].mass * 9.81 * s.positions()[0].z;
+    const double start = total_energy(s);
+    int floor_steps = 0;
+    while (s.time() < 1.0) {
+        s.step();
+        floor_steps += s.wall_geometries()[0].touching ? 1 : 0;
+    }
+    EXPECT_GT(floor_steps, 40) << seed;  // several bounces of ~15 steps
+    return 100.0 * std::fabs(total_energy(s) - start) / potential;
+}
+
+TEST(EnergyConservation, BouncingCylinderDriftFallsWithTheStep) {
+    const double dt = choose_time_step(Config{}).time_step;
+    std::vector<double> coarse, fine;
+    for (int seed = 1; seed <= 6; ++seed) {
+        coarse.push_back(bounce_drift(seed, dt));
+        fine.push_back(bounce_drift(seed, 0.5 * dt));
+    }
+    std::sort(coarse.begin(), coarse.end());
+    std::sort(fine.begin(), fine.end());
+    const double coarse_median = 0.5 * (coarse[2] + coarse[3]);
+    const double fine_median = 0.5 * (fine[2] + fine[3]);
+    EXPECT_LT(coarse.back(), 1.5);
+    EXPECT_GT(coarse_median / fine_median, 3.0) << coarse_median << " " << fine_median;
 }
 
 // Damped beds of disks, L/D = 1 and rods come to rest by the default criterion, with and without
