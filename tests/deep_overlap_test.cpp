@@ -105,21 +105,6 @@ double clearance(const CylinderPair& p, Vec3 n) {
     return reference::clearance_along(ref_i_of(p), ref_j_of(p), normalized(n));
 }
 
-// The pair as one row of `cylpack contact` input (id,xi,...,Lj), to replay a failure.
-std::string pose_row(std::size_t id, const CylinderPair& p) {
-    char line[1024];
-    std::snprintf(line, sizeof line,
-                  "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
-                  id, p.pose_i.position.x, p.pose_i.position.y, p.pose_i.position.z,
-                  p.pose_i.orientation.w, p.pose_i.orientation.x, p.pose_i.orientation.y,
-                  p.pose_i.orientation.z, p.cylinder_i.radius, p.cylinder_i.length,
-                  p.pose_j.position.x, p.pose_j.position.y, p.pose_j.position.z,
-                  p.pose_j.orientation.w, p.pose_j.orientation.x, p.pose_j.orientation.y,
-                  p.pose_j.orientation.z, p.cylinder_j.radius, p.cylinder_j.length);
-    return line;
-}
-
 std::string vec_text(Vec3 v) {
     char text[160];
     std::snprintf(text, sizeof text, "(%.12f, %.12f, %.12f)", v.x, v.y, v.z);
@@ -464,7 +449,7 @@ TEST_P(DeepOverlapFamily, ReferenceMinimumIsGlobal) {
             ADD_FAILURE() << name() << " pair " << k << ": f = " << d.value << " m along "
                           << vec_text(d.n) << ", below the reference minimum " << o.ref.signed_depth
                           << " m at " << vec_text(o.ref.normal) << "\n  "
-                          << pose_row(k, o.generated.pair);
+                          << testing::contact_input_row(k, o.generated.pair);
         }
     }
     std::printf(
@@ -522,7 +507,7 @@ void compare(const Outcome& o, const ContactGeometry& narrow, const CylinderPair
                       << ", reference n " << vec_text(normal_sign * o.ref.normal) << " with "
                       << o.ref.alternative_normals.size()
                       << " alternatives; f_ref(collide n) - depth = " << f_at_normal - depth
-                      << " m\n  " << pose_row(o.generated.index, pair);
+                      << " m\n  " << testing::contact_input_row(o.generated.index, pair);
 }
 
 // collide() depth and normal, in both orders of the pair, against the reference.
@@ -532,7 +517,7 @@ TEST_P(DeepOverlapFamily, CollideDepthAndNormalMatchReference) {
     for (const Outcome& o : outcomes()) {
         ASSERT_TRUE(o.ref.touching())
             << name() << " pair " << o.generated.index << " not overlapping; "
-            << pose_row(o.generated.index, o.generated.pair);
+            << testing::contact_input_row(o.generated.index, o.generated.pair);
         deep += o.ref.signed_depth > 0.25 * o.feature;
         const std::string label = name() + " pair " + std::to_string(o.generated.index);
         compare(o, o.narrow, o.generated.pair, 1.0, label + " (i, j)", c);
@@ -594,16 +579,16 @@ TEST(DeepOverlapCoverage, EveryStratumAndAspectRatioIsReachedDeep) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// A known disagreement, kept apart from the sampled families. Two stacked disks (L/D 0.24 and 0.12) whose axes are 5.8 mrad apart, pressed
-// 44 % of the thinner one's length together: collide() reports the face normal of i with
-// 1.0531585 mm, but f is 4.1e-9 m (3.9e-6 of the depth) lower 2.2 mrad from it, at a smooth
-// rim-against-rim minimum (rim -a_i of i against rim +a_j of j, whose circles are nearly
-// coaxial). Any value of f bounds the depth from above, so the reference's lower value is a proof
-// that collide's depth is not the minimum, whether or not the reference's own search is global.
-// It turned up once in a scan of 20,000 stacked-disk pairs pushed 0 ... 75 % deep; scans of
-// 160,000 pairs of all families at 5 ... 50 % and 120,000 (stacked disks, nearly parallel, edge on
-// edge) at 5 ... 75 % found no other. Around this pose it persists over a patch a few micrometres
-// wide.
+// A known disagreement, kept apart from the sampled families. Two stacked disks (L/D 0.24 and 0.12)
+// whose axes are 5.8 mrad apart, pressed 44 % of the thinner one's length together: collide()
+// reports the face normal of i with 1.0531585 mm, but f is 4.1e-9 m (3.9e-6 of the depth) lower 2.2
+// mrad from it, at a smooth rim-against-rim minimum (rim -a_i of i against rim +a_j of j, whose
+// circles are nearly coaxial). Any value of f bounds the depth from above, so the reference's lower
+// value is a proof that collide's depth is not the minimum, whether or not the reference's own
+// search is global. It turned up once in a scan of 20,000 stacked-disk pairs pushed 0 ... 75 %
+// deep; scans of 160,000 pairs of all families at 5 ... 50 % and 120,000 (stacked disks, nearly
+// parallel, edge on edge) at 5 ... 75 % found no other. Around this pose it persists over a patch a
+// few micrometres wide.
 TEST(DeepOverlapKnownLimitation, NearlyCoaxialStackedDisksRimMinimumIsBounded) {
     const CylinderPair pair{
         {0.0080282323440344638, 0.0038788246148139657},

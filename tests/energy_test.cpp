@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -127,29 +128,39 @@ Config pour_config(double aspect_ratio, int seed, double time_step) {
     return conservative_config(150, aspect_ratio, 0.05, 0.25, seed, time_step);
 }
 
+// A simulation of config without the settling stop, inserted, its forces computed at t = 0.
+std::unique_ptr<Simulation> started(const Config& config) {
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.kinetic_energy_threshold = 0.0;
+    auto s = std::make_unique<Simulation>(settings);
+    s->insert_particles(config);
+    s->compute_forces();
+    return s;
+}
+
+// Gravity's potential energy above the floor (J): the drift's unit in the measure.
+double potential_above_floor(const Simulation& s) {
+    double potential = 0.0;
+    for (std::size_t p = 0; p < s.size(); ++p)
+        potential += s.inertias()[p].mass * 9.81 * s.positions()[p].z;
+    return potential;
+}
+
 // The drift of the total energy over a pour, in % of the starting potential energy above the
 // floor (the measure): 150 cylinders falling 0.25 m into a 50 mm box, undamped and
 // frictionless, for 0.35 s (~100 collision times of the Hertz contact, ~1e4 contact-steps).
 double pour_drift(double aspect_ratio, int seed, double time_step) {
-    Config config = pour_config(aspect_ratio, seed, 0.0);
-    const double automatic = choose_time_step(config).time_step;
-    config.run.time_step = time_step > 0.0 ? time_step : automatic;
-    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
-    settings.kinetic_energy_threshold = 0.0;
-    Simulation s(settings);
-    s.insert_particles(config);
-    s.compute_forces();
-    double potential = 0.0;
-    for (std::size_t p = 0; p < s.size(); ++p)
-        potential += s.inertias()[p].mass * 9.81 * s.positions()[p].z;
-    const double start = total_energy(s);
+    const Config config = pour_config(aspect_ratio, seed, time_step);
+    const auto s = started(config);
+    const double potential = potential_above_floor(*s);
+    const double start = total_energy(*s);
     std::int64_t contact_steps = 0;
-    while (s.time() < 0.35) {
-        s.step();
-        contact_steps += static_cast<std::int64_t>(s.pair_contacts().size());
+    while (s->time() < 0.35) {
+        s->step();
+        contact_steps += static_cast<std::int64_t>(s->pair_contacts().size());
     }
     EXPECT_GT(contact_steps, 10000);
-    return 100.0 * (total_energy(s) - start) / potential;
+    return 100.0 * (total_energy(*s) - start) / potential;
 }
 
 // Before the energy-consistent contact this pour gained 42 % (L/D 1) and 49 % (L/D 0.25) of its
@@ -179,22 +190,16 @@ TEST(EnergyConservation, DampedPourNeverGainsBeyondTheUndampedBand) {
     Config config = pour_config(1.0, 21, 0.0);
     config.material = MaterialConfig{};
     config.material.flat_smoothing = 1.0;
-    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
-    settings.kinetic_energy_threshold = 0.0;
-    Simulation s(settings);
-    s.insert_particles(config);
-    s.compute_forces();
-    double potential = 0.0;
-    for (std::size_t p = 0; p < s.size(); ++p)
-        potential += s.inertias()[p].mass * 9.81 * s.positions()[p].z;
-    const double start = total_energy(s);
+    const auto s = started(config);
+    const double potential = potential_above_floor(*s);
+    const double start = total_energy(*s);
     double highest = -HUGE_VAL;
-    while (s.time() < 0.35) {
-        s.step();
-        highest = std::max(highest, 100.0 * (total_energy(s) - start) / potential);
+    while (s->time() < 0.35) {
+        s->step();
+        highest = std::max(highest, 100.0 * (total_energy(*s) - start) / potential);
     }
     EXPECT_LT(highest, 1.5);
-    EXPECT_LT(100.0 * (total_energy(s) - start) / potential, -50.0);  // the damping did act
+    EXPECT_LT(100.0 * (total_energy(*s) - start) / potential, -50.0);  // the damping did act
 }
 
 // A dense cluster without gravity or floor: 36 cylinders of L/D 0.5 or 2 inserted at random in a
@@ -239,21 +244,16 @@ TEST(EnergyConservation, DenseClusterKeepsItsEnergy) {
 // automatic step, 0.032 % at half of it; largest 0.67 %). Before the energy-consistent contact
 // one seed in six gained 11.7 %, at the kink where the deepest point jumped between rims.
 double bounce_drift(int seed, double time_step) {
-    const Config config = conservative_config(1, 1.0, 0.05, 0.1, seed, time_step);
-    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
-    settings.kinetic_energy_threshold = 0.0;
-    Simulation s(settings);
-    s.insert_particles(config);
-    s.compute_forces();
-    const double potential = s.inertias()[0].mass * 9.81 * s.positions()[0].z;
-    const double start = total_energy(s);
+    const auto s = started(conservative_config(1, 1.0, 0.05, 0.1, seed, time_step));
+    const double potential = potential_above_floor(*s);
+    const double start = total_energy(*s);
     int floor_steps = 0;
-    while (s.time() < 1.0) {
-        s.step();
-        floor_steps += s.wall_geometries()[0].touching ? 1 : 0;
+    while (s->time() < 1.0) {
+        s->step();
+        floor_steps += s->wall_geometries()[0].touching ? 1 : 0;
     }
     EXPECT_GT(floor_steps, 40) << seed;  // several bounces of ~15 steps
-    return 100.0 * std::fabs(total_energy(s) - start) / potential;
+    return 100.0 * std::fabs(total_energy(*s) - start) / potential;
 }
 
 TEST(EnergyConservation, BouncingCylinderDriftFallsWithTheStep) {

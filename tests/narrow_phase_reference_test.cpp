@@ -63,21 +63,8 @@ ReferenceContact reference_of(const testing::CylinderPair& p) {
                                         {tangency_band, depth_relative_tolerance});
 }
 
-// The pair as one row of `cylpack contact` input (id,xi,...,Lj), to replay a failure.
-std::string pose_row(const GeneratedPair& g) {
-    const auto& p = g.pair;
-    char line[1024];
-    std::snprintf(line, sizeof line,
-                  "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
-                  g.index, p.pose_i.position.x, p.pose_i.position.y, p.pose_i.position.z,
-                  p.pose_i.orientation.w, p.pose_i.orientation.x, p.pose_i.orientation.y,
-                  p.pose_i.orientation.z, p.cylinder_i.radius, p.cylinder_i.length,
-                  p.pose_j.position.x, p.pose_j.position.y, p.pose_j.position.z,
-                  p.pose_j.orientation.w, p.pose_j.orientation.x, p.pose_j.orientation.y,
-                  p.pose_j.orientation.z, p.cylinder_j.radius, p.cylinder_j.length);
-    return line;
-}
+// The pair as one row of `cylpack contact` input, to replay a failure.
+std::string pose_row(const GeneratedPair& g) { return testing::contact_input_row(g.index, g.pair); }
 
 std::string vec_text(Vec3 v) {
     char text[128];

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -277,6 +278,20 @@ std::string_view family_name(PairFamily family) {
             return "crossing_rods";
     }
     return "unknown";
+}
+
+std::string contact_input_row(std::size_t id, const CylinderPair& p) {
+    char line[1024];
+    std::snprintf(line, sizeof line,
+                  "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
+                  id, p.pose_i.position.x, p.pose_i.position.y, p.pose_i.position.z,
+                  p.pose_i.orientation.w, p.pose_i.orientation.x, p.pose_i.orientation.y,
+                  p.pose_i.orientation.z, p.cylinder_i.radius, p.cylinder_i.length,
+                  p.pose_j.position.x, p.pose_j.position.y, p.pose_j.position.z,
+                  p.pose_j.orientation.w, p.pose_j.orientation.x, p.pose_j.orientation.y,
+                  p.pose_j.orientation.z, p.cylinder_j.radius, p.cylinder_j.length);
+    return line;
 }
 
 double smallest_feature(const CylinderPair& pair) {

@@ -17,6 +17,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -65,6 +66,9 @@ struct GeneratedPair {
 
 // min(R_i, L_i, R_j, L_j): the smallest feature of the pair, which sets the overlap scale.
 double smallest_feature(const CylinderPair& pair);
+
+// The pair as one row of `cylpack contact` input (id,xi,...,Lj, 17 digits), to replay a failure.
+std::string contact_input_row(std::size_t id, const CylinderPair& pair);
 
 // `count` pairs of one family; pair k depends only on (family, seed, k), so any subset can be
 // regenerated alone and the generation may run in parallel.
