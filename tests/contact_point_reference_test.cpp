@@ -324,9 +324,8 @@ TEST(ContactPointReference, FaceBandIsTheMiddleOfTheBandLineOverTheFaceDisk) {
     EXPECT_GE(clipped, 20);  // lines cut by the disk's rim, where the middle is not the rod's
     EXPECT_GE(whole, 5);     // and lines wholly over the disk
     std::printf(
-        "face-band: %d pairs (%d cut by the rim, %d whole), worst %.3g steps along the rod, %.3g "
-        "of "
-        "the size across\n",
+        "face-band: %d pairs (%d cut by the rim, %d whole), worst %.3g steps along the rod, "
+        "%.3g of the size across\n",
         checked, clipped, whole, worst_in_steps.value, worst_across.value);
 }
 
