@@ -332,6 +332,10 @@ struct CrossedRods {
     double aspect_ratio = 6.0;  // L/D, equal volume at d_p = 10 mm
     double sliding_friction = 0.3;
     bool damped = false;  // the paper's dashpots (mu_n = mu_t = 0.3), else none
+    // material.flat_smoothing. MBF's analysis (b) needs the Hertz-Mindlin stiffness ratio, which is
+    // the point law's (0); the default contact (1) treats crossed bands as barrels whose normal
+    // stiffness is c^2 k_n'(D) against Mindlin's k_t(D).
+    double kappa = 0.0;
 };
 
 struct ObliqueImpact {
@@ -397,6 +401,7 @@ SimulationSettings crossed_rods_settings(const CrossedRods& pair) {
     SimulationSettings settings = free_space_settings();
     settings.material.rolling_friction = 0.0;
     settings.material.sliding_friction = pair.sliding_friction;
+    settings.flat_smoothing = pair.kappa;
     if (!pair.damped) settings.material.normal_damping = settings.material.tangential_damping = 0.0;
     return settings;
 }
@@ -467,15 +472,19 @@ ObliqueImpact crossed_rods_impact(const CrossedRods& pair, double incidence) {
 // the velocity change within 0.4 % (the contact point drifting along the bands gives the
 // normal force a small arm; largest at 85 degrees). Incidences of 75 and 85 degrees are past the
 // transition (44.5 and 63 degrees for mu = 0.3 and 0.6, next test).
+// Coulomb's law holds for either normal law: checked with both (the barrels' stiffer law halves
+// the contact's duration).
 TEST(ObliqueImpact, GrossSlidingImpulsesObeyCoulombsLaw) {
+    for (const double kappa : {0.0, 1.0})
     for (const double friction : {0.3, 0.6})
         for (const bool damped : {false, true})
             for (const double degrees : {75.0, 85.0}) {
-                SCOPED_TRACE(testing::Message() << "mu " << friction << (damped ? " damped" : "")
-                                                << " at " << degrees << " degrees");
-                const CrossedRods pair{6.0, friction, damped};
+                SCOPED_TRACE(testing::Message() << "kappa " << kappa << " mu " << friction
+                                                << (damped ? " damped" : "") << " at " << degrees
+                                                << " degrees");
+                const CrossedRods pair{6.0, friction, damped, kappa};
                 const ObliqueImpact impact = crossed_rods_impact(pair, degrees * pi / 180.0);
-                ASSERT_GT(impact.contact_steps, 300);
+                ASSERT_GT(impact.contact_steps, kappa == 0.0 ? 300 : 150);
                 EXPECT_TRUE(impact.band_band_throughout);
                 EXPECT_LT(impact.largest_axis_tilt, 1e-3);
                 ASSERT_GT(impact.normal_impulse, 0.0);

@@ -9,6 +9,7 @@
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
 #include "model/hertz_mindlin.hpp"
+#include "support/resting_depth.hpp"
 
 namespace cylpack {
 namespace {
@@ -121,25 +122,6 @@ TEST(Drop, EdgeDownReboundsWithTheEffectiveMassAtTheRim) {
     }
 }
 
-// At rest face down (band down) the floor contact sits on the dome's top (barrel's middle): with
-// eps = kappa D / w (w = 2R for the face, L for the band) the smoothed body reaches
-// w tan(eps / 2) / 2 beyond the cylinder there, and the extent grows with D at the rate
-// s = kappa / (2 (1 + cos eps)), so D = delta + (w / 2) tan(eps / 2) with collide's depth delta,
-// and the weight balances c F(D) with c = 1 / (1 - s). Solved here by plain iteration.
-double resting_depth_of_the_cylinder(double weight, double e_star, double radius, double kappa,
-                                     double width) {
-    double depth = 1e-5;
-    for (int k = 0; k < 200; ++k) {
-        const double eps = kappa * depth / width;
-        const double factor = 1.0 / (1.0 - kappa / (2.0 * (1.0 + std::cos(eps))));
-        const double hertz_depth =
-            std::pow(weight / (factor * (4.0 / 3.0) * e_star * std::sqrt(radius)), 2.0 / 3.0);
-        depth = 0.5 * (depth + hertz_depth);
-    }
-    const double eps = kappa * depth / width;
-    return depth - 0.5 * width * std::tan(0.5 * eps);
-}
-
 void expect_rest_height(const Quat& orientation, bool face_down) {
     SimulationSettings settings = drop_settings();
     settings.gravity = {0, 0, -9.81};
@@ -151,7 +133,7 @@ void expect_rest_height(const Quat& orientation, bool face_down) {
     const double centre_height = face_down ? 0.5 * shape.length : shape.radius;
     s.add_particle(shape, {{0.1, 0.1, centre_height + 1e-5}, orientation});
     for (int k = 0; k < static_cast<int>(0.3 / settings.time_step); ++k) s.step();
-    const double delta = resting_depth_of_the_cylinder(
+    const double delta = testing_support::resting_depth_of_the_cylinder(
         mass * 9.81, effective_youngs_modulus(settings.material), shape.radius, 1.0,
         face_down ? 2.0 * shape.radius : shape.length);
     EXPECT_NEAR(s.positions()[0].z, centre_height - delta, 1e-3 * delta);

@@ -16,6 +16,7 @@
 #include "io/config.hpp"
 #include "io/run_output.hpp"
 #include "model/time_step.hpp"
+#include "support/resting_depth.hpp"
 
 namespace cylpack {
 namespace {
@@ -27,6 +28,15 @@ SimulationSettings table2_settings() {
     const Config config;
     SimulationSettings settings = simulation_settings(config, choose_time_step(config));
     settings.threads = 1;
+    return settings;
+}
+
+// The point Hertz law of the paper (material.flat_smoothing = 0): the analytic rest heights,
+// contact times and restitutions below are that law's. The energy-consistent default's
+// (kappa = 1) are derived in drop_test.cpp and support/resting_depth.hpp.
+SimulationSettings point_law_settings() {
+    SimulationSettings settings = table2_settings();
+    settings.flat_smoothing = 0.0;
     return settings;
 }
 
@@ -52,7 +62,7 @@ void run_for(Simulation& simulation, double seconds) {
 // residual rocking of the point contact about the face centre.
 
 TEST(EngineRest, FaceDownRestsAtHalfLengthMinusHertzOverlap) {
-    Simulation simulation(table2_settings());
+    Simulation simulation(point_law_settings());
     const Cylinder shape = table2_shape();
     simulation.add_particle(shape, {{0.1, 0.1, 0.5 * shape.length + 1e-4}, Quat{}});
     run_for(simulation, 0.3);
@@ -62,7 +72,7 @@ TEST(EngineRest, FaceDownRestsAtHalfLengthMinusHertzOverlap) {
 }
 
 TEST(EngineRest, BandDownRestsAtRadiusMinusHertzOverlap) {
-    Simulation simulation(table2_settings());
+    Simulation simulation(point_law_settings());
     const Cylinder shape = table2_shape();
     const Quat lying = quat_from_axis_angle({1.0, 0.0, 0.0}, 0.5 * pi);
     simulation.add_particle(shape, {{0.1, 0.1, shape.radius + 1e-4}, lying});
@@ -83,7 +93,7 @@ TEST(EngineRest, BandDownRestsAtRadiusMinusHertzOverlap) {
 // point downhill by R per 1e-3 rad and balances it just past the tolerance (label edge-plane).
 TEST(EngineRest, SlightlyTiltedFaceComesToRestOnTheFloor) {
     for (const double tilt : {1e-4, 1.5e-3}) {
-        Simulation simulation(table2_settings());
+        Simulation simulation(point_law_settings());
         const Cylinder shape = table2_shape();
         const Quat tilted = quat_from_axis_angle({1.0, 0.0, 0.0}, tilt);
         const double lowest = 0.5 * shape.length * std::cos(tilt) + shape.radius * std::sin(tilt);
@@ -100,9 +110,12 @@ TEST(EngineRest, SlightlyTiltedFaceComesToRestOnTheFloor) {
 }
 
 // Dropped on an edge, tilted by `tilt` from the vertical, the cylinder must topple onto the
-// nearer stable rest (face below 45 degrees at L/D = 1, band above) and stay there.
-void expect_topples_to_rest(double tilt, bool onto_face) {
-    Simulation simulation(table2_settings());
+// nearer stable rest (face below 45 degrees at L/D = 1, band above) and stay there, with either
+// contact law (kappa = material.flat_smoothing).
+void expect_topples_to_rest(double tilt, bool onto_face, double kappa) {
+    SimulationSettings settings = table2_settings();
+    settings.flat_smoothing = kappa;
+    Simulation simulation(settings);
     const Cylinder shape = table2_shape();
     const Quat tilted = quat_from_axis_angle({1.0, 0.0, 0.0}, tilt);
     const double lowest =
@@ -112,14 +125,25 @@ void expect_topples_to_rest(double tilt, bool onto_face) {
     const Vec3 before = simulation.positions()[0];
     run_for(simulation, 0.2);
     const Vec3 after = simulation.positions()[0];
-    const double delta = static_wall_overlap(shape, simulation.settings().material, 9.81);
+    const Material& material = simulation.settings().material;
+    const double weight = material.density * volume(shape) * 9.81;
+    // The cylinder's own depth below the floor at rest: the point law's Hertz overlap, or the
+    // smoothed contact's fixed point on the dome's top (barrel's middle).
+    const double delta = testing_support::resting_depth_of_the_cylinder(
+        weight, effective_youngs_modulus(material), shape.radius, kappa,
+        onto_face ? 2.0 * shape.radius : shape.length);
     const double axis_z = std::fabs(body_z(simulation.orientations()[0]).z);
     // The point Hertz law on a face (or band) gives no restoring torque while the whole face
     // (band line) is immersed, so the model rests with a residual tilt of the order of
     // delta / (2R) (delta / L) rather than exactly flat; the deepest point then carries m g.
+    // The smoothed contact's dome (barrel) rights it.
     const ContactGeometry wall = simulation.wall_geometries()[0];
     ASSERT_TRUE(wall.touching);
-    EXPECT_NEAR(wall.overlap, delta, 0.02 * delta);
+    if (kappa == 0.0) {
+        EXPECT_NEAR(wall.overlap, delta, 0.02 * delta);
+    } else {
+        EXPECT_EQ(wall.scenario, onto_face ? Scenario::face_plane : Scenario::band_plane);
+    }
     if (onto_face) {
         const double residual_tilt = std::acos(std::min(1.0, axis_z));
         EXPECT_LT(residual_tilt, 3.0 * delta / (2.0 * shape.radius));
@@ -134,8 +158,12 @@ void expect_topples_to_rest(double tilt, bool onto_face) {
     EXPECT_LT(simulation.relative_kinetic_energy(), 1e-9);
 }
 
-TEST(EngineRest, EdgeAt20DegreesTopplesOntoItsFace) { expect_topples_to_rest(20.0 * pi / 180.0, true); }
-TEST(EngineRest, EdgeAt70DegreesTopplesOntoItsBand) { expect_topples_to_rest(70.0 * pi / 180.0, false); }
+TEST(EngineRest, EdgeAt20DegreesTopplesOntoItsFace) {
+    for (const double kappa : {0.0, 1.0}) expect_topples_to_rest(20.0 * pi / 180.0, true, kappa);
+}
+TEST(EngineRest, EdgeAt70DegreesTopplesOntoItsBand) {
+    for (const double kappa : {0.0, 1.0}) expect_topples_to_rest(70.0 * pi / 180.0, false, kappa);
+}
 
 // ---- Sliding friction ----------------------------------------------------------------------
 // Sliding on its face from v0 without spin, it decelerates at mu_s g: stopping distance
@@ -172,7 +200,7 @@ struct HeadOn {
 };
 
 HeadOn head_on_impact(double normal_damping, double speed, double step_fraction = 1.0) {
-    SimulationSettings settings = table2_settings();
+    SimulationSettings settings = point_law_settings();
     settings.time_step *= step_fraction;
     settings.gravity = {};
     settings.floor = false;
@@ -569,9 +597,11 @@ TEST(EngineSettling, LocalDampingStaysOffAboveTheOnset) {
 }
 
 // With the damping on from the moment the window is full, a cylinder set down face first comes
-// to rest at the same static Hertz height as without it (the term vanishes at rest).
+// to rest at the same static height as without it (the term vanishes at rest): the default
+// contact's fixed point on the dome's top (support/resting_depth.hpp).
 TEST(EngineSettling, LocalDampingKeepsTheStaticRestHeight) {
     SimulationSettings settings = table2_settings();
+    ASSERT_EQ(settings.flat_smoothing, 1.0);
     settings.max_time = 1.0;
     settings.local_damping = 0.7;
     settings.damping_onset = 1e9;
@@ -581,7 +611,10 @@ TEST(EngineSettling, LocalDampingKeepsTheStaticRestHeight) {
     const RunSummary summary = simulation.run();
     EXPECT_EQ(summary.reason, StopReason::settled);
     EXPECT_TRUE(simulation.local_damping_active());
-    const double delta = static_wall_overlap(shape, simulation.settings().material, 9.81);
+    const Material& material = simulation.settings().material;
+    const double delta = testing_support::resting_depth_of_the_cylinder(
+        material.density * volume(shape) * 9.81, effective_youngs_modulus(material), shape.radius,
+        1.0, 2.0 * shape.radius);
     EXPECT_NEAR(simulation.positions()[0].z, 0.5 * shape.length - delta, 1e-3 * delta);
     EXPECT_NE(simulation.settling_criterion().find("local damping 0.7"), std::string::npos);
 }

@@ -111,7 +111,7 @@ struct SimulationSettings {
     bool separation_cache = true;
     // kappa of the contact law's domes and barrels (material.flat_smoothing,
     // contact/smoothed_contact.hpp); 0 = the contact-section point of collide().
-    double flat_smoothing = 0.0;
+    double flat_smoothing = 1.0;
 };
 
 // The one material of particles and floor (config material.* and particles.density).

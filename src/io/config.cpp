@@ -82,8 +82,8 @@ const std::array key_table{
                   "Energy-consistent contact (docs/contact_point.md): kappa > 0 makes forces and "
                   "torques derive from one potential, a face acting as a shallow dome within the "
                   "tilt kappa overlap / (2R) of lying flat and a band as a shallow barrel within "
-                  "kappa overlap / L; 1 is the tested value. 0 = the contact-section point (the "
-                  "default until its packings are measured; not energy-consistent)",
+                  "kappa overlap / L; 1 is the tested value. 0 = the contact-section point of "
+                  "earlier versions (not energy-consistent: undamped contacts gain energy)",
                   unit_interval_range, "the depth's fixed point is unique up to 1",
                   field<&C::material, &M::flat_smoothing>()},
 

@@ -40,7 +40,7 @@ struct MaterialConfig {
     double rolling_friction = 0.002;  // mu_r (eq. 5)
     double normal_damping = 0.3;      // mu_n, a damping ratio (eq. 3)
     double tangential_damping = 0.3;  // mu_t (eq. 4)
-    double flat_smoothing = 0.0;      // kappa of the energy-consistent contact; 0 = off
+    double flat_smoothing = 1.0;      // kappa of the energy-consistent contact; 0 = off
 
     bool operator==(const MaterialConfig&) const = default;
 };
