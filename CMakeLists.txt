@@ -46,12 +46,12 @@ target_link_libraries(cylpack_core PUBLIC OpenMP::OpenMP_CXX CLI11::CLI11 nlohma
 target_compile_definitions(cylpack_core PUBLIC CYLPACK_VERSION="${PROJECT_VERSION}")
 # sqrt without the errno check: every std::sqrt becomes one sqrtsd instead of sqrtsd, a compare
 # and a branch to the libm call that would set errno for a negative argument. The results are the
-# same bits (sqrt is correctly rounded either way; nothing reads errno); 6 % fewer instructions per
-# step of a settled bed (bench/README.md, "Session 10"). No other floating-point licence is taken.
+# same bits (sqrt is correctly rounded either way; nothing reads errno), in fewer instructions per
+# step (bench/README.md, "sqrt without errno"). No other floating-point licence is taken.
 target_compile_options(cylpack_core PUBLIC -fno-math-errno)
 # AVX2 encodings where the build machine runs them (x86-64 with GCC or Clang; the README's build
-# is on the machine that runs it): three-operand instructions and wider moves, 6-7 % off a step
-# of the settled default bed (bench/README.md, "Session 13"). The arithmetic is the same IEEE
+# is on the machine that runs it): three-operand instructions and wider moves, which make a step
+# of a settled bed faster (bench/README.md, "AVX2 encodings"). The arithmetic is the same IEEE
 # operations in the same order, so the same bits as the portable build (a 400-particle pour and
 # the default pour byte for byte); -ffp-contract=off keeps it so should FMA ever be enabled
 # (fused multiply-adds round once, and would change them). CYLPACK_AVX2=OFF builds a binary that

@@ -19,7 +19,7 @@
 namespace cylpack::detail {
 
 // The smaller and the larger of two finite numbers, inline: std::fmin and std::fmax are calls into
-// libm here (their NaN rules keep GCC from using minsd/maxsd), ~6 % of a bed step's time.
+// libm here (their NaN rules keep GCC from using minsd/maxsd), a measurable share of a bed step.
 CYLPACK_HD constexpr double lesser(double a, double b) { return b < a ? b : a; }
 CYLPACK_HD constexpr double greater(double a, double b) { return a < b ? b : a; }
 
@@ -34,10 +34,9 @@ inline constexpr double feature_angle_tolerance = 1e-9;
 inline constexpr int band_circle_samples = 32;
 // Samples on a rim circle where the rim-rim critical points are bracketed (a multiple of 4); the
 // intervals between them are then resolved by proof or halving (search_rim_branch), so the count
-// trades first samples against halvings. On the default bed 8 took 4 % fewer instructions per
-// touching pair than 16 (24: 6 % more), with the same contacts to 16 digits, and left fewer
-// intervals to the halving budget (983 against 1,554 of 6,775 searched branches per pass: the
-// near-coaxial rims of bodies lying face on face).
+// trades first samples against halvings. 8 is the cheapest of 8, 16 and 24 on the settled default
+// bed, with the same contacts, and leaves the fewest intervals to the halving budget (the
+// near-coaxial rims of bodies lying face on face; bench/README.md has the counts).
 inline constexpr int rim_samples = 8;
 
 inline constexpr double two_pi = 6.283185307179586476925286766559;
@@ -311,9 +310,8 @@ CYLPACK_HD bool nearest_on_ellipse_outside(double e0, double e1, double y0, doub
         const double t = a * a + b * b;
         const double inverse_root_t = 1.0 / std::sqrt(t);
         const double phi = inverse_root_t - 1.0;
-        // phi exactly 0: the root to rounding. (Without this exit the next Newton step, landing on
-        // the bracket's end, was refused and the rest of the loop bisected down to 1e-15: 10
-        // iterations per call on average, up to 40, on the default bed.)
+        // phi exactly 0: the root to rounding. (Without this exit the next Newton step lands on
+        // the bracket's end, is refused, and the rest of the loop bisects down to 1e-15.)
         if (phi == 0.0) break;
         if (phi < 0.0) lo = root; else hi = root;
         // phi' = -T'/(2 T^(3/2)), T' = -2 (a^2/(s+r0) + b^2/(s+1)).
@@ -729,8 +727,8 @@ CYLPACK_HD bool overlap_witness_or_separation(const PairFrame& pair, BestDirecti
 // best^2 / R_j + chord, and the arc is only the inner half of the slab (sigma_j z in [-best, 0]).
 // Where the critical point sits on the boundary of the region (n a face normal or a band normal
 // of either body) the band circles and the face candidates find it, not the rim search. On the
-// settled default bed this rules out 1,621 of the 6,322 rim-pair searches, none of which changed
-// a depth, normal or point (bench/README.md).
+// settled default bed this rules out about a quarter of the rim-pair searches, none of which
+// changed a depth, normal or point (bench/README.md).
 inline constexpr int rim_crossing_levels = 4;
 
 CYLPACK_HD bool rim_crossing_possible(Vec3 centre_i, Vec3 axis_i, double radius_i, Vec3 centre_j,
@@ -1041,8 +1039,8 @@ CYLPACK_HD bool chord_at(const SectionChords& k, double xi, double& lo, double& 
 // ellipse between those lines or at an end of the ellipse's chord on one of them, so those are the
 // only candidates. Below det 1e-12 the ellipse's centre lies >= 1e6 R away along the axis, beyond
 // the face lines, which then give the extent. (Scalar 2-D arithmetic on the coefficients
-// section_centroid computes anyway: a third of the instructions of the 3-D form it replaced,
-// which agreed with it to 3e-7 of the body's size on 2 million random planes.)
+// section_centroid computes anyway, so that the extent costs little beyond the chords;
+// tests/cylinder_cylinder_test.cpp checks it against membership tests of the plane.)
 CYLPACK_HD bool section_extent_from(const SectionChords& k, double axis_along_n, double& lo,
                                     double& hi) {
     lo = HUGE_VAL;
@@ -1125,9 +1123,9 @@ CYLPACK_HD double common_chord(const SectionChords& ci, const SectionChords& cj,
 // 1 % in lands on the zero, and one evaluation just past it closes the bracket. Where the outside
 // piece is curved (a rim's ellipse against the other body), inverse quadratic interpolation
 // through the last two outside points and the latest inside one; bisection where neither advances.
-// (Brent's method took 11.5 chords per end on the settled default bed, bisecting down from the
-// inside because the steep outside piece and the nearly flat inside one put every interpolation
-// next to the inside point; this takes 3.4.) Good to `tolerance` (m), so the end moves continuously
+// (Not Brent's method: the steep outside piece and the nearly flat inside one put every one of its
+// interpolations next to the inside point, so that it bisects down from there; bench/README.md
+// has the chord counts.) Good to `tolerance` (m), so the end moves continuously
 // with the poses to that resolution.
 CYLPACK_HD double section_end(const SectionChords& ci, const SectionChords& cj, double outside,
                               double g_out, double inside, double g_in, double tolerance) {

@@ -22,9 +22,9 @@ namespace {
 // particle, at its speed then, takes skin_rebuild_steps steps to use half of it, so a pour
 // (~6 m/s, dt ~ 1e-4 s) rebuilds every few steps at the widest skin, and a formed bed, whose
 // particles barely move, keeps few candidates at the narrowest. The skin cannot change a
-// contact, only which separated pairs are candidates: a settled rod bed (L/D 5.5) has 610,000
-// candidates per 10,000 particles at 0.3 and 433,000 at 0.05, and its step takes 13 % less
-// time (bench/README.md, session 9).
+// contact, only which separated pairs are candidates, and a settled bed of long rods, whose
+// bounding spheres are mostly empty, keeps far fewer of them at the narrowest skin
+// (bench/README.md, "What a rod bed spends outside the touching pairs").
 constexpr double default_skin_fraction = 0.3;
 constexpr double minimum_skin_fraction = 0.05;
 constexpr double skin_rebuild_steps = 20.0;

@@ -10,10 +10,9 @@
 //      header {number of blocks, uncompressed block size (32768 bytes), uncompressed size of the
 //      last block (0 when it is full), compressed size of each block} followed by the blocks, each
 //      compressed on its own with zlib's compress2 (zlib stream format, readable by uncompress).
-//      Bytes are in the machine's order, which byte_order names. For 10,000 cylinders in random
-//      poses a particle frame is 1.4 MB against 4.1 MB of ASCII, the surfaces 10.5 MB against
-//      68 MB; compressing takes 2-3 times the ASCII formatting time (0.09 s and 0.6 s against
-//      0.03 s and 0.3 s on this project's machine under load). The field data (TimeValue,
+//      Bytes are in the machine's order, which byte_order names. A particle frame is about a
+//      third of its ASCII size and the surfaces about a sixth, for a few times the formatting
+//      time (bench/README.md has the sizes and times). The field data (TimeValue,
 //      scenario_names) stays inline ASCII, so that `head` shows a frame's time. A generic XML
 //      parser reads the markup up to <AppendedData, as VTK's own reader does; the raw bytes after
 //      it are not XML.

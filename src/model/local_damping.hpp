@@ -7,8 +7,8 @@
 //
 // Why cylpack has it: a poured bed ends in its lowest elastic mode, the whole column breathing
 // vertically (a quarter wave, 14 Hz for a bed as deep as the default's), which the contact
-// dashpots damp at only 2.5 % of critical, so that waiting for it took three fifths of the
-// default pour's steps and 70 % of its wall time (docs/settling.md). The term vanishes where
+// dashpots damp at only 2.5 % of critical, so that without it waiting for that mode to die out is
+// most of a pour's steps and wall time (docs/settling.md). The term vanishes where
 // the body is at rest or its force balanced, so it does not move a static equilibrium; the
 // engine applies it only once the bed has formed (Simulation, settling.damping_onset).
 //

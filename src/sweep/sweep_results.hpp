@@ -28,8 +28,8 @@ struct CaseInspection {
     std::string detail;         // the error of a failed case
     // Non-empty when the directory holds a run of another config: "key: there vs planned".
     std::vector<std::string> config_differences;
-    // From a complete summary.json: the pour's wall time over all its sessions times its
-    // threads (0 when summary.json lacks them or its wall time misses a session).
+    // From a complete summary.json: the pour's wall time, first run and every --resume together,
+    // times its threads (0 when summary.json lacks them or its wall time misses an earlier run).
     double core_seconds = 0.0;
 };
 
@@ -76,7 +76,7 @@ struct CaseScalars {
     int replica = 0;
     std::int64_t seed = 0;
     std::string settle_reason;
-    std::string source_revision;  // of the binary that wrote summary.json; empty before session 10
+    std::string source_revision;  // of the binary that wrote summary.json; empty before dd7482d
     std::vector<std::pair<std::string, double>> values;  // analysis.json, then "pour.*" (summary)
 };
 
