@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Keep the finished cases of a sweep in a small directory that git can hold.
 
-A sweep at the paper's N is tens of core-hours, more than one working session; a case that only
+A sweep at the paper's N is hours on a few cores, longer than a machine may last; a case that only
 lives in a scratch directory is lost with its machine. This copies every finished case of
 SWEEP_DIR (summary.json and analysis.json complete, as `cylpack sweep` judges it) into
 DEST/<case>/ with what the sweep's tables and report need and nothing large:
