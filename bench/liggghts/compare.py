@@ -107,7 +107,7 @@ def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_r
     `split` is how MPI processes share the box: "xy" cuts it only across x and y (`processors
     * * 1`), so each process holds a column of the bed from the floor up; "auto" leaves it to
     LIGGGHTS, which cuts the tall, narrow box across z, so that once the particles have fallen
-    into the lower half one process does all the work (what every run before session 16 did)."""
+    into the lower half one process does all the work (what every run before 453f815 did)."""
     if split not in SPLITS:
         raise ValueError("split must be one of %s, got %r" % (", ".join(SPLITS), split))
     dt = 0.2 * rayleigh_time(sphere_radius)
@@ -185,8 +185,8 @@ def liggghts_input(kind, count, width, height, sim_time, template_file, sphere_r
 def default_skin(sphere_radius):
     """LIGGGHTS' neighbour skin when --skin is not given: 0.4 sphere diameters, at most 0.2 d_p
     (2 mm). The 52-sphere clump (r = 1.25 mm) gets 1 mm, 14 % faster than 2 mm at N = 1,000
-    (session 15, README.md); the spheres and the 8-sphere clump keep the 2 mm of every run
-    before, not tuned."""
+    (README.md, "LIGGGHTS' neighbour skin, tuned"); the spheres and the 8-sphere clump keep the
+    2 mm of every run before, not tuned."""
     return min(0.2 * DP, 0.8 * sphere_radius)
 
 
@@ -302,7 +302,7 @@ def chained_progress(logs, dt):
 
 def cylpack_progress(log_path):
     """[(simulated s, wall s)] from cylpack's progress lines ("t = T s  step N  [wall W s]  R
-    steps/s ..."; without the wall field, as before session 14, W = N / R)."""
+    steps/s ..."; without the wall field, as before 3d3ff40, W = N / R)."""
     points = []
     with open(log_path) as f:
         for line in f:
@@ -449,7 +449,7 @@ def main():
                         help="how LIGGGHTS' MPI processes share the box: xy (default): columns "
                              "from the floor up (processors * * 1); auto: LIGGGHTS' own choice, "
                              "which cuts across z and leaves one process idle once the bed has "
-                             "formed (every run before session 16)")
+                             "formed (every run before 453f815)")
     parser.add_argument("--restart-every", type=float, default=0.0, metavar="SECONDS",
                         help="LIGGGHTS writes a restart file every SECONDS simulated (two files "
                              "in turn; 0: none), for --resume")

@@ -84,7 +84,7 @@ class Progress(unittest.TestCase):
 
 class Skin(unittest.TestCase):
     def test_the_skin_reaches_the_script(self):
-        # liggghts_input's own default is 0.2 d_p = 2 mm, what every run before session 15 used.
+        # liggghts_input's own default is 0.2 d_p = 2 mm, what every run before e53de26 used.
         for skin, expected in ((None, "neighbor 0.002 bin"), (0.001, "neighbor 0.001 bin")):
             extra = {} if skin is None else {"skin": skin}
             text, _, _ = compare.liggghts_input("spheres", 10, 0.05, 0.3, 0.01, None, 0.005,
@@ -93,7 +93,7 @@ class Skin(unittest.TestCase):
 
     def test_the_default_skin_follows_the_sphere_size(self):
         # 0.4 sphere diameters, at most 2 mm: the 52-sphere clump's r = 1.25 mm spheres get 1 mm
-        # (tuned in session 15); the 8-sphere clump (r = 2.5 mm) and the spheres keep 2 mm.
+        # (tuned in 2c2fb1e); the 8-sphere clump (r = 2.5 mm) and the spheres keep 2 mm.
         radii = {"ms4": compare.glued_cylinder(4)[0][3], "ms2": compare.glued_cylinder(2)[0][3],
                  "spheres": 0.5 * compare.DP * 1.5 ** (1.0 / 3.0)}
         self.assertAlmostEqual(radii["ms4"], 0.00125, places=12)
@@ -126,7 +126,7 @@ class Split(unittest.TestCase):
                         resumed.index("read_restart restart_a.bin"))
 
     def test_auto_leaves_it_to_liggghts(self):
-        # liggghts_input's own default, what every run before session 16 used.
+        # liggghts_input's own default, what every run before 453f815 used.
         for lines in (self.script(), self.script(split="auto")):
             self.assertFalse(any(l.startswith("processors") for l in lines))
 
@@ -190,7 +190,7 @@ class Resume(unittest.TestCase):
 
     def test_a_restart_forced_by_sigterm_is_taken_by_its_age(self):
         # LIGGGHTS writes restart_forced_liggghts_<step>.data when stopped with SIGTERM (seen
-        # in session 16: "WARNING: Forced restart written"); a later run's files may be newer.
+        # on 2026-12-22: "WARNING: Forced restart written"); a later run's files may be newer.
         with tempfile.TemporaryDirectory() as tmp:
             d = pathlib.Path(tmp)
             for name, mtime in (("restart_a.bin", 2000), ("restart_b.bin", 1000),
