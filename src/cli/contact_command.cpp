@@ -334,7 +334,7 @@ void add_contact_command(CLI::App& app, int& exit_code) {
                      "kappa of the energy-consistent contact (material.flat_smoothing, "
                      "docs/contact_point.md): overlap, normal and point of the smoothed bodies and "
                      "a last column force_factor; 0 (default) = the exact minimum translation and "
-                     "the contact-section point")
+                     "the contact-section point (a pour's default is 1)")
         ->check(CLI::Range(0.0, 1.0));
     command->footer(std::string(help_footer));
     command->callback([&exit_code, input, output, flat_smoothing] {
