@@ -25,11 +25,11 @@
 
 #include "contact/contact_geometry.hpp"
 #include "contact/cylinder_cylinder_detail.hpp"
+#include "contact/near_minima.hpp"
+#include "contact/separation_hint.hpp"
 #include "geometry/cylinder.hpp"
 
 namespace cylpack {
-
-using detail::SeparationHint;
 
 namespace detail {
 
@@ -65,7 +65,7 @@ CYLPACK_HD ContactGeometry collide_with_axes(const Cylinder& cylinder_i, Vec3 ce
                                              Vec3 unit_axis_i, const Cylinder& cylinder_j,
                                              Vec3 centre_j, Vec3 unit_axis_j,
                                              SeparationHint& hint, bool with_point = true,
-                                             detail::NearMinima* near_minima = nullptr) {
+                                             NearMinima* near_minima = nullptr) {
     using namespace detail;
     const Vec3 offset = centre_j - centre_i;
     const double reach = bounding_radius(cylinder_i) + bounding_radius(cylinder_j);

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "contact/contact_geometry.hpp"
+#include "contact/near_minima.hpp"
 #include "geometry/cylinder.hpp"
 
 namespace cylpack::detail {
@@ -48,53 +49,6 @@ struct PairFrame {
     Vec3 axis_i, axis_j;
     Vec3 offset;        // d = x_j - x_i (m)
     double tie_margin;  // a later candidate replaces the best only when lower by this (m)
-};
-
-// A direction kept by the caller between calls for one pair (temporal coherence): the direction
-// whose f < 0 proved the pair separated at its last call, zero where none did. Any nonzero vector
-// is a valid start: f is positively homogeneous, so f < 0 along it proves separation wherever it
-// came from. Floats, since it is only a guess: 12 bytes per candidate pair.
-struct SeparationHint {
-    float x = 0.0f, y = 0.0f, z = 0.0f;
-};
-
-// Directions where f came within a margin of its lowest value, one per cluster (the lowest of
-// directions within cluster_cosine of each other): the starts from which the energy-consistent
-// contact looks for the lowest minimum of its smoothed overlap (contact/smoothed_contact.hpp).
-struct NearMinima {
-    static constexpr int capacity = 8;
-    static constexpr double cluster_cosine = 0.9995;  // 1.8 degrees
-    double fraction = 0.0;  // record f <= lowest + fraction * max(lowest, 0)
-    int count = 0;
-    Vec3 normal[capacity];
-    double value[capacity];
-
-    CYLPACK_HD double level(double lowest) const {
-        return lowest + fraction * (lowest > 0.0 ? lowest : 0.0);
-    }
-    CYLPACK_HD void record(Vec3 n, double f, double lowest) {
-        if (!(f <= level(lowest))) return;
-        for (int k = 0; k < count; ++k) {
-            if (dot(normal[k], n) >= cluster_cosine) {
-                if (f < value[k]) {
-                    normal[k] = n;
-                    value[k] = f;
-                }
-                return;
-            }
-        }
-        int slot = count;
-        if (count == capacity) {  // replace the highest, if this is lower
-            slot = 0;
-            for (int k = 1; k < count; ++k)
-                if (value[k] > value[slot]) slot = k;
-            if (!(f < value[slot])) return;
-        } else {
-            ++count;
-        }
-        normal[slot] = n;
-        value[slot] = f;
-    }
 };
 
 // The lowest directional overlap found so far and its normal (oriented so that n.d >= 0).

@@ -185,7 +185,7 @@ CYLPACK_HD ContactGeometry smoothed_collide_with_axes(const Cylinder& ci, Vec3 x
     if (norm_squared(offset) > reach * reach) return {};
     // The bodies grow by at most kappa D / 2 together and D <= delta / (1 - kappa / 2), so only
     // minima of f within kappa / (2 - kappa) of collide's depth can hold a lower f_s.
-    detail::NearMinima near;
+    NearMinima near;
     near.fraction = kappa / (2.0 - kappa);
     ContactGeometry result = collide_with_axes(ci, xi, ai, cj, xj, aj, hint, false, &near);
     if (!result.touching) return result;
@@ -195,11 +195,11 @@ CYLPACK_HD ContactGeometry smoothed_collide_with_axes(const Cylinder& ci, Vec3 x
     SmoothedOverlap at = smoothed_overlap(ci, ai, cj, aj, offset, n, di.smoothing, dj.smoothing);
     const double size = ci.radius + cj.radius + ci.length + cj.length;
     // Other basins: the clusters of near-minimal f other than collide's own.
-    Vec3 starts[detail::NearMinima::capacity];
+    Vec3 starts[NearMinima::capacity];
     int start_count = 0;
     for (int k = 0; k < near.count; ++k)
         if (near.value[k] <= near.level(depth) &&
-            dot(near.normal[k], n) < detail::NearMinima::cluster_cosine)
+            dot(near.normal[k], n) < NearMinima::cluster_cosine)
             starts[start_count++] = near.normal[k];
     if (start_count == 0 && !in_flat_cone(at.support_i) && !in_flat_cone(at.support_j)) {
         // Rim on rim and alone: the exact depth is the fixed point, the force the Hertz force.

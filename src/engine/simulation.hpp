@@ -47,8 +47,8 @@
 #include <vector>
 
 #include "contact/contact_geometry.hpp"
-#include "contact/cylinder_cylinder_detail.hpp"
 #include "contact/cylinder_plane.hpp"
+#include "contact/separation_hint.hpp"
 #include "engine/neighbor_grid.hpp"
 #include "engine/rigid_body.hpp"
 #include "geometry/cylinder.hpp"
@@ -330,7 +330,7 @@ class Simulation {
     std::vector<TouchingPair> touching_;
     // Per candidate pair, the direction that proved it separated at its last narrow phase (zero
     // where none did), carried across rebuilds by (i, j); see SimulationSettings.
-    std::vector<detail::SeparationHint> candidate_hint_, previous_hint_;
+    std::vector<SeparationHint> candidate_hint_, previous_hint_;
     std::vector<CandidatePair> previous_candidates_;
     StepTimings timings_;
     std::vector<PairContact> contacts_, previous_contacts_;
