@@ -274,7 +274,7 @@ TEST_F(PourResume, PhysicsKeyCannotBeSetOnResume) {
     const std::string log = interrupted_->string() + ".physics";
     EXPECT_EQ(pour("--resume " + interrupted_->string() + " --set material.sliding_friction=0.5",
                    log),
-              1);
+              2);  // a usage error (DESIGN.md: exit status 2)
     EXPECT_NE(read_file(log).find("only run.max_time, run.max_steps"), std::string::npos)
         << read_file(log);
 }
@@ -288,7 +288,7 @@ TEST_F(PourResume, EditedConfigIsRefusedNamingTheKey) {
     config.replace(at, 10, "count = 31");
     std::ofstream(copy / "config.toml", std::ios::trunc) << config;
     const std::string log = copy.string() + ".out";
-    EXPECT_EQ(pour("--resume " + copy.string(), log), 1);
+    EXPECT_EQ(pour("--resume " + copy.string(), log), 2);  // an input error
     const std::string text = read_file(log);
     EXPECT_NE(text.find("differs from the config stored in"), std::string::npos) << text;
     EXPECT_NE(text.find("particles.count: 30 in the checkpoint, 31 in config.toml"),
@@ -303,7 +303,7 @@ TEST_F(PourResume, CorruptCheckpointIsRefusedNamingTheFile) {
     bytes[bytes.size() - 100] = static_cast<char>(bytes[bytes.size() - 100] ^ 1);
     std::ofstream(copy / "checkpoint.bin", std::ios::binary | std::ios::trunc) << bytes;
     const std::string log = copy.string() + ".out";
-    EXPECT_EQ(pour("--resume " + copy.string() + " --set run.max_steps=2400", log), 1);
+    EXPECT_EQ(pour("--resume " + copy.string() + " --set run.max_steps=2400", log), 2);
     const std::string text = read_file(log);
     EXPECT_NE(text.find((copy / "checkpoint.bin").string()), std::string::npos) << text;
     EXPECT_NE(text.find("checksum mismatch"), std::string::npos) << text;

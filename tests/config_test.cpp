@@ -3,6 +3,7 @@
 #include "io/config.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -610,9 +611,10 @@ TEST_F(ConfigOnDisk, CommandWritesOutputFileAndResolvesOverrides) {
     EXPECT_EQ(config.box.width_x, 0.06);
 }
 
+// An invalid config is an input error: exit status 2 (DESIGN.md, "Exit codes of every command").
 TEST(ConfigCommand, BadConfigFailsWithTheMessage) {
     const CommandResult result = run_command("config --set particles.aspect_ration=2");
-    EXPECT_NE(result.status, 0);
+    EXPECT_EQ(WEXITSTATUS(result.status), 2);
     EXPECT_NE(result.output.find("did you mean 'particles.aspect_ratio'?"), std::string::npos)
         << result.output;
 }

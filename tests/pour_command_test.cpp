@@ -189,8 +189,19 @@ TEST(PourCommand, ContactFramesAndTheSurfaceMeshAreWritten) {
 TEST(PourCommand, UnstableTimeStepIsRefused) {
     const auto directory = fresh_directory("unstable");
     const auto log = directory.string() + ".out";
-    EXPECT_EQ(run("--set run.time_step=0.01 --out " + directory.string(), log), 1);
+    // A step refused from the config is an input error (DESIGN.md: exit status 2).
+    EXPECT_EQ(run("--set run.time_step=0.01 --out " + directory.string(), log), 2);
     EXPECT_NE(read_file(log).find("unstable"), std::string::npos) << read_file(log);
+}
+
+// An invalid config is an input error, refused before anything runs: exit status 2 (DESIGN.md,
+// "Exit codes of every command"), with the key in the message.
+TEST(PourCommand, InvalidConfigExitsWithTwo) {
+    const auto directory = fresh_directory("invalid");
+    const auto log = directory.string() + ".out";
+    EXPECT_EQ(run("--set particles.aspect_ratio=100 --out " + directory.string(), log), 2);
+    EXPECT_NE(read_file(log).find("particles.aspect_ratio"), std::string::npos) << read_file(log);
+    EXPECT_FALSE(std::filesystem::exists(directory / "log.txt"));
 }
 
 TEST(PourCommand, ParticlesThatDoNotFitAreRefused) {

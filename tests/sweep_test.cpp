@@ -524,7 +524,7 @@ TEST(SweepCommand, TinySweepRunsResumesAndReports) {
                               "sweep --aspect-ratios 0.5,1 " + tiny_sets +
                                   "--set particles.density=2000 --out '" + out.string() + "'",
                               out.string() + "_capture");
-    EXPECT_EQ(other.status, 1);
+    EXPECT_EQ(other.status, 2);  // an input error (DESIGN.md)
     EXPECT_NE(other.err.find("particles.density: 2500 there, 2000 in the sweep"), std::string::npos)
         << other.err;
 }
@@ -618,12 +618,13 @@ TEST(SweepCommand, ReplicasBeyondThePlanFoundDoneAreCounted) {
     EXPECT_TRUE(replicas_beyond_plan(out / "absent", 1.0, 1).empty());
 }
 
-TEST(SweepCommand, BadSweepFileExitsWithOne) {
+// A bad sweep file is an input error: exit status 2 (DESIGN.md, "Exit codes of every command").
+TEST(SweepCommand, BadSweepFileExitsWithTwo) {
     const fs::path root = fresh_directory("badfile");
     write_text(root / "s.toml", "[sweep]\nreplicas = 0\n");
     const auto r = run_captured(CYLPACK_BINARY, "sweep '" + (root / "s.toml").string() + "'",
                                 (root / "c").string());
-    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("s.toml:2:1: sweep.replicas = 0: must be >= 1"), std::string::npos)
         << r.err;
 }

@@ -9,6 +9,12 @@
 
 namespace cylpack::cli {
 
+// The exit status of every command (DESIGN.md): 0 success, 1 a run that failed, 2 a usage or
+// input error (a bad option, config, case, sweep or input file, or a run directory that cannot
+// be used).
+inline constexpr int exit_run_failed = 1;
+inline constexpr int exit_input_error = 2;
+
 // Each adds its subcommand to app; when that subcommand runs, its exit status goes to exit_code.
 void add_contact_command(CLI::App& app, int& exit_code);
 void add_config_command(CLI::App& app, int& exit_code);

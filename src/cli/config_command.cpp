@@ -34,7 +34,7 @@ int run_config(const ConfigOptions& options) {
         }
     } catch (const ConfigError& error) {
         std::cerr << "cylpack config: " << error.what() << "\n";
-        return 1;
+        return exit_input_error;
     }
     if (options.output.empty()) {
         std::cout << text;

@@ -204,10 +204,10 @@ int run_pour(const PourOptions& options) {
         if (!options.out.empty()) {
             std::cerr << "cylpack pour: --resume continues in its own directory; --out cannot be "
                          "given with it\n";
-            return 1;
+            return exit_input_error;
         }
         resumed = load_resume(options, overrides);
-        if (!resumed) return 1;
+        if (!resumed) return exit_input_error;
         config = resumed->config;
     } else {
         try {
@@ -217,7 +217,7 @@ int run_pour(const PourOptions& options) {
             config = load_config(file, overrides);
         } catch (const ConfigError& error) {
             std::cerr << "cylpack pour: " << error.what() << "\n";
-            return 1;
+            return exit_input_error;
         }
     }
 
@@ -261,7 +261,7 @@ int run_pour(const PourOptions& options) {
             description.time_step = choose_time_step(config);
         } catch (const SetupError& e) {
             log.line(std::string("cylpack pour: ") + e.what());
-            return 1;
+            return exit_input_error;
         }
         log.line(std::string("time step: ") + description.time_step.reason);
         if (description.time_step.warning)
@@ -279,7 +279,7 @@ int run_pour(const PourOptions& options) {
             } catch (const std::invalid_argument& e) {
                 log.line("cylpack pour: --resume: " + resumed->checkpoint_path.string() + ": " +
                          e.what());
-                return 1;
+                return exit_input_error;
             }
             description.resumed_at_step = simulation.step_count();
             description.earlier_wall_time = resumed->checkpoint.wall_time;

@@ -76,7 +76,8 @@ Sweep file (all optional):
   [set]
   particles.count = 2000      # any config key, as --set takes it
 Command-line options override the file; --set adds to its [set].
-Exit status: 0 all cases done, 1 bad sweep, 3 a case failed, 130 interrupted.
+Exit status: 0 all cases done, 1 the tables could not be written, 2 a bad sweep file, option or
+sweep directory, 3 a case failed, 130 interrupted.
 )";
 
 struct SweepOptions {
@@ -561,11 +562,11 @@ int run_sweep(const SweepOptions& options) {
                                      settings.base->string() + " does not exist"});
     } catch (const sweep::SweepError& error) {
         std::cerr << "cylpack sweep: " << error.what() << '\n';
-        return 1;
+        return exit_input_error;
     }
     if ((jobs && *jobs < 1) || (threads && *threads < 1)) {
         std::cerr << "cylpack sweep: --jobs and --threads must be at least 1\n";
-        return 1;
+        return exit_input_error;
     }
 
     sweep::SweepPlan plan;
@@ -573,7 +574,7 @@ int run_sweep(const SweepOptions& options) {
         plan = sweep::plan_sweep(settings);
     } catch (const sweep::SweepError& error) {
         std::cerr << "cylpack sweep: " << error.what() << '\n';
-        return 1;
+        return exit_input_error;
     }
     if (out.empty())
         out = options.sweep_file.empty()
@@ -596,7 +597,7 @@ int run_sweep(const SweepOptions& options) {
         std::cerr << "cylpack sweep: cannot resume in " << directory << ":\n";
         for (const auto& m : mismatches) std::cerr << "  " << m << '\n';
         std::cerr << "  (use another --out, or delete those case directories)\n";
-        return 1;
+        return exit_input_error;
     }
     int to_run = 0;
     for (const auto& r : runner.cases())
@@ -623,7 +624,7 @@ int run_sweep(const SweepOptions& options) {
         extras_left_out = runner.adopt_extra_replicas(settings);
     } catch (const sweep::SweepError& error) {
         std::cerr << "cylpack sweep: " << error.what() << '\n';
-        return 1;
+        return exit_input_error;
     }
     if (!runner.extras().empty()) {
         std::string names;
