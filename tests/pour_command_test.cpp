@@ -1,7 +1,10 @@
 // End-to-end test of `cylpack pour`: a tiny run writes every file of the run directory with the
 // contracted headers, and bad input is refused with a clear message.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -9,8 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "support/command.hpp"
 #include "support/vtk_xml_reader.hpp"
 
 namespace {
@@ -212,6 +217,55 @@ TEST(PourCommand, ParticlesThatDoNotFitAreRefused) {
                   log),
               1);
     EXPECT_NE(read_file(log).find("of 150 particles"), std::string::npos) << read_file(log);
+}
+
+// Two pours into one --out at once: the second is refused (exit 2, naming the directory) while
+// the first goes on, and leaves the first one's files alone. The independent truth is the first
+// pour itself: still running when the second has been refused (waitpid), and its config.toml
+// the one it wrote (run.max_time = 1000, which the second pour does not set). Killed with
+// SIGKILL, the first pour leaves no lock behind: a third pour into the directory then runs.
+TEST(PourCommand, SecondPourIntoTheSameDirectoryIsRefused) {
+    const auto directory = fresh_directory("locked");
+    const std::string small = "--set particles.count=30 --set box.width_x=0.05 "
+                              "--set box.width_y=0.05 --set box.height=0.1 --no-analysis "
+                              "--set output.vtk_frames=false --set output.surface_mesh=false "
+                              "--set run.checkpoint_interval=0 ";
+    // Runs until killed: no bed comes to rest below 1e-300 m g d_p, and 1000 s is hours of steps.
+    const pid_t first = cylpack::testing::start_in_background(
+        CYLPACK_BINARY,
+        {"pour", "--set", "particles.count=30", "--set", "box.width_x=0.05", "--set",
+         "box.width_y=0.05", "--set", "box.height=0.1", "--no-analysis", "--set",
+         "output.vtk_frames=false", "--set", "output.surface_mesh=false", "--set",
+         "run.checkpoint_interval=0", "--set", "run.max_time=1000", "--set",
+         "settling.kinetic_energy_threshold=1e-300", "--out", directory.string()},
+        directory.string() + ".first");
+    ASSERT_GT(first, 0);
+    // The first pour holds the lock before it writes config.toml.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!(std::filesystem::exists(directory / "config.toml")) &&
+           std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(std::filesystem::exists(directory / "config.toml"))
+        << read_file(directory.string() + ".first");
+
+    const auto log = directory.string() + ".second";
+    const int second = run(small + "--set run.max_steps=10 --out " + directory.string(), log);
+    int status = 0;
+    EXPECT_EQ(waitpid(first, &status, WNOHANG), 0) << "the first pour ended before the check";
+    EXPECT_EQ(second, 2) << read_file(log);
+    EXPECT_NE(read_file(log).find(directory.string() + " is in use by another cylpack pour"),
+              std::string::npos)
+        << read_file(log);
+    EXPECT_NE(read_file(directory / "config.toml").find("max_time = 1000"), std::string::npos);
+    EXPECT_EQ(read_file(directory / "config.toml").find("max_steps = 10\n"), std::string::npos);
+
+    kill(first, SIGKILL);
+    ASSERT_EQ(waitpid(first, &status, 0), first);
+    EXPECT_TRUE(WIFSIGNALED(status)) << status;
+    const auto third = directory.string() + ".third";
+    EXPECT_EQ(run(small + "--set run.max_steps=10 --out " + directory.string(), third), 0)
+        << read_file(third);
+    std::filesystem::remove_all(directory);
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 // Tests of `cylpack sweep`: planning (lists, seeds, names, core split, sweep file errors), case
 // inspection for resume, aggregation against hand computation, and a tiny end-to-end sweep.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -627,6 +630,23 @@ TEST(SweepCommand, BadSweepFileExitsWithTwo) {
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("s.toml:2:1: sweep.replicas = 0: must be >= 1"), std::string::npos)
         << r.err;
+}
+
+// A second sweep into a directory whose sweep.lock another process holds (this test, with the
+// same flock(2) any sweep takes) is refused with exit status 2 before it runs a case, naming the
+// directory.
+TEST(SweepCommand, SecondSweepInTheSameDirectoryIsRefused) {
+    const fs::path out = fresh_directory("locked") / "sweep";
+    fs::create_directories(out);
+    const int held = open((out / "sweep.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    ASSERT_GE(held, 0);
+    ASSERT_EQ(flock(held, LOCK_EX | LOCK_NB), 0);
+    const auto r = sweep(out, "--no-report");
+    close(held);
+    EXPECT_EQ(r.status, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find("another sweep is running in " + out.string()), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(out / "ar0.5")) << r.out;
 }
 
 }  // namespace

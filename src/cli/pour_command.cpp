@@ -19,6 +19,7 @@
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
+#include "io/directory_lock.hpp"
 #include "io/run_output.hpp"
 #include "io/source_revision.hpp"
 #include "io/vtk_writer.hpp"
@@ -231,6 +232,21 @@ int run_pour(const PourOptions& options) {
     if (error) {
         std::cerr << "cylpack pour: cannot create " << directory << ": " << error.message() << "\n";
         return 1;
+    }
+    // One run writes a run directory at a time (DESIGN.md): held to the end of this process.
+    std::optional<io::DirectoryLock> lock;
+    try {
+        lock = io::DirectoryLock::try_acquire(directory, io::run_lock_file_name);
+    } catch (const std::runtime_error& e) {
+        std::cerr << "cylpack pour: " << e.what() << "\n";
+        return exit_run_failed;
+    }
+    if (!lock) {
+        std::cerr << "cylpack pour: " << directory.string()
+                  << " is in use by another cylpack pour (it holds "
+                  << (directory / io::run_lock_file_name).string()
+                  << "); wait for that run to end, or give another --out\n";
+        return exit_input_error;
     }
     // On resume the directory's own config keeps its output.directory, so that config.toml
     // still matches the checkpoint's copy byte for byte.

@@ -5,7 +5,6 @@
 #include <sched.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -32,6 +31,7 @@
 
 #include "cli/commands.hpp"
 #include "io/config.hpp"
+#include "io/directory_lock.hpp"
 #include "io/run_output.hpp"
 #include "sweep/sweep_plan.hpp"
 #include "sweep/sweep_results.hpp"
@@ -656,10 +656,17 @@ int run_sweep(const SweepOptions& options) {
                   << '\n';
         return 1;
     }
-    const int lock = open((directory / "sweep.lock").c_str(), O_RDWR | O_CREAT, 0644);
-    if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0) {
-        std::cerr << "cylpack sweep: another sweep is running in " << directory << '\n';
+    std::optional<io::DirectoryLock> lock;
+    try {
+        lock = io::DirectoryLock::try_acquire(directory, io::sweep_lock_file_name);
+    } catch (const std::runtime_error& e) {
+        std::cerr << "cylpack sweep: " << e.what() << '\n';
         return 1;
+    }
+    if (!lock) {
+        std::cerr << "cylpack sweep: another sweep is running in " << directory.string()
+                  << " (it holds " << (directory / io::sweep_lock_file_name).string() << ")\n";
+        return exit_input_error;
     }
 
     struct sigaction action {};

@@ -1,7 +1,10 @@
 // Helpers for end-to-end tests that run the cylpack binary and read the files it writes.
 #include "support/command.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -34,6 +37,24 @@ CommandResult run_captured(const std::string& binary, const std::string& argumen
     std::filesystem::remove(out);
     std::filesystem::remove(err);
     return run;
+}
+
+pid_t start_in_background(const std::string& binary, const std::vector<std::string>& arguments,
+                          const std::filesystem::path& output) {
+    std::vector<std::string> words{binary};
+    words.insert(words.end(), arguments.begin(), arguments.end());
+    std::vector<char*> argv;
+    for (auto& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, output.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    pid_t pid = -1;
+    const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    return error == 0 ? pid : -1;
 }
 
 }  // namespace cylpack::testing

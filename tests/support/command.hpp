@@ -1,8 +1,11 @@
 // Helpers for end-to-end tests that run the cylpack binary and read the files it writes.
 #pragma once
 
+#include <sys/types.h>
+
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace cylpack::testing {
 
@@ -18,5 +21,10 @@ void write_text(const std::filesystem::path& path, const std::string& text);
 // capture_prefix + ".out" and ".err", which are removed afterwards.
 CommandResult run_captured(const std::string& binary, const std::string& arguments,
                            const std::filesystem::path& capture_prefix);
+
+// Starts `binary arguments...` without waiting, stdout and stderr into output; the child's pid,
+// or -1 when it cannot be started. The caller waits for it (waitpid).
+pid_t start_in_background(const std::string& binary, const std::vector<std::string>& arguments,
+                          const std::filesystem::path& output);
 
 }  // namespace cylpack::testing
