@@ -11,5 +11,5 @@ out=${1:-/tmp/cylpack_bed625}
 binary=${2:-$(dirname "$0")/../build/cylpack}
 "$binary" pour --set particles.count=625 --set box.width_x=0.05 --set box.width_y=0.05 \
     --set box.height=1.3 --set run.max_time=3.0 --set output.vtk_frames=false \
-    --set output.analysis=false --set output.report=false --out "$out"
+    --set output.analysis=false --set output.report=false --force --out "$out"
 echo "bed in $out: CYLPACK_BED=$out CYLPACK_BED_TILE=4 build/bench/step_bench"

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -266,6 +267,75 @@ TEST(PourCommand, SecondPourIntoTheSameDirectoryIsRefused) {
     EXPECT_EQ(run(small + "--set run.max_steps=10 --out " + directory.string(), third), 0)
         << read_file(third);
     std::filesystem::remove_all(directory);
+}
+
+// Every file under directory, as paths relative to it, sorted.
+std::vector<std::string> listing(const std::filesystem::path& directory) {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(directory))
+        if (!entry.is_directory()) names.push_back(entry.path().lexically_relative(directory));
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// A finished run in --out is refused without --force (exit 2, naming summary.json), and with
+// --force replaced by a run whose directory holds exactly what the same pour writes into an empty
+// directory, plus the user's own files, which stay. The independent truth is that fresh pour's
+// listing and packing.csv: the earlier run wrote dozens of frames, the analysis and a report where the
+// new one writes 2 frames and no analysis, so any file of the old run left behind shows as extra.
+TEST(PourCommand, FinishedRunIsReplacedOnlyWithForceAndOnlyItsFilesGo) {
+    const auto directory = fresh_directory("force");
+    const auto reference = fresh_directory("force_reference");
+    const std::string small = "--set particles.count=30 --set box.width_x=0.05 "
+                              "--set box.width_y=0.05 --set box.height=0.1 --threads 1 ";
+    const std::string old_run = small + "--seed 3 --set run.max_steps=250 --no-report "
+                                        "--set output.frame_interval=0.0005 --out ";
+    const std::string new_run = small + "--seed 4 --set run.max_steps=150 --no-analysis --out ";
+    ASSERT_EQ(run(old_run + directory.string(), directory.string() + ".old"), 0)
+        << read_file(directory.string() + ".old");
+    ASSERT_TRUE(std::filesystem::exists(directory / "analysis.json"));
+    ASSERT_TRUE(std::filesystem::exists(directory / "frames" / "particles_000020.vtp"));
+    // The report's files as tools/report.py names them, and the user's own files.
+    std::filesystem::create_directories(directory / "report");
+    for (const char* name : {"index.html", "rdf.png", "rdf.svg", "bed_side.pov", "rdf.png.tmp"})
+        cylpack::testing::write_text(directory / "report" / name, "old report");
+    cylpack::testing::write_text(directory / "notes.txt", "mine");
+    cylpack::testing::write_text(directory / "report" / "notes.txt", "mine too");
+    cylpack::testing::write_text(directory / "packing.csv.tmp", "left by a crash");
+
+    const std::string summary_before = read_file(directory / "summary.json");
+    const auto refused = directory.string() + ".refused";
+    EXPECT_EQ(run(new_run + directory.string(), refused), 2) << read_file(refused);
+    EXPECT_NE(read_file(refused).find(directory.string() + " holds a finished run (" +
+                                      (directory / "summary.json").string() + "); give --force"),
+              std::string::npos)
+        << read_file(refused);
+    EXPECT_EQ(read_file(directory / "summary.json"), summary_before);
+
+    const auto forced = directory.string() + ".forced";
+    ASSERT_EQ(run(new_run + directory.string() + " --force", forced), 0) << read_file(forced);
+    ASSERT_EQ(run(new_run + reference.string(), reference.string() + ".out"), 0);
+    std::vector<std::string> expected = listing(reference);
+    for (const char* own : {"notes.txt", "report/notes.txt"}) expected.push_back(own);
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(listing(directory), expected);
+    EXPECT_EQ(read_file(directory / "packing.csv"), read_file(reference / "packing.csv"));
+    EXPECT_EQ(read_file(directory / "notes.txt"), "mine");
+    EXPECT_NE(read_file(directory / "log.txt").find("--force: removed"), std::string::npos);
+    EXPECT_EQ(read_file(directory / "log.txt").find("seed 3"), std::string::npos)
+        << "the old run's log is still there";
+
+    // An interrupted run (checkpoint.bin without summary.json) is refused too, pointing at
+    // --resume; --force and --resume do not go together (a usage error).
+    std::filesystem::remove(directory / "summary.json");
+    const auto interrupted = directory.string() + ".interrupted";
+    EXPECT_EQ(run(new_run + directory.string(), interrupted), 2);
+    EXPECT_NE(read_file(interrupted).find("holds an interrupted run"), std::string::npos)
+        << read_file(interrupted);
+    EXPECT_NE(read_file(interrupted).find("--resume " + directory.string()), std::string::npos);
+    EXPECT_EQ(run("--resume " + directory.string() + " --force", interrupted), 2);
+    std::filesystem::remove_all(directory);
+    std::filesystem::remove_all(reference);
 }
 
 }  // namespace

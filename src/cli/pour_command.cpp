@@ -36,6 +36,7 @@ struct PourOptions {
     std::string resume;  // run directory to continue from its checkpoint.bin
     bool no_report = false;
     bool no_analysis = false;
+    bool force = false;  // replace the run in --out: remove the files cylpack wrote there first
 };
 
 // Each line of text into the run log.
@@ -248,6 +249,35 @@ int run_pour(const PourOptions& options) {
                   << "); wait for that run to end, or give another --out\n";
         return exit_input_error;
     }
+    // A run already there is not overwritten without --force (DESIGN.md), which first removes
+    // the files cylpack wrote there, so that none of the old run's is left beside the new one.
+    std::size_t removed = 0;
+    if (!resumed) {
+        const io::RunDirectoryState state = io::run_directory_state(directory);
+        if (state != io::RunDirectoryState::empty && !options.force) {
+            if (state == io::RunDirectoryState::finished)
+                std::cerr << "cylpack pour: " << directory.string() << " holds a finished run ("
+                          << (directory / "summary.json").string()
+                          << "); give --force to replace it (the files cylpack wrote there are "
+                             "removed first), or another --out\n";
+            else
+                std::cerr << "cylpack pour: " << directory.string()
+                          << " holds an interrupted run ("
+                          << (directory / io::checkpoint_file_name).string()
+                          << ", no summary.json); continue it with `cylpack pour --resume "
+                          << directory.string()
+                          << "`, give --force to replace it, or another --out\n";
+            return exit_input_error;
+        }
+        if (options.force) {
+            try {
+                removed = io::remove_run_files(directory);
+            } catch (const std::runtime_error& e) {
+                std::cerr << "cylpack pour: --force: " << e.what() << "\n";
+                return exit_run_failed;
+            }
+        }
+    }
     // On resume the directory's own config keeps its output.directory, so that config.toml
     // still matches the checkpoint's copy byte for byte.
     if (!resumed) config.output.directory = directory.string();
@@ -262,6 +292,9 @@ int run_pour(const PourOptions& options) {
                         config.box.height, static_cast<long long>(config.run.seed),
                         directory.string().c_str()));
         log.line(format("cylpack %s, source revision %s", CYLPACK_VERSION, source_revision()));
+        if (options.force)
+            log.line(format("--force: removed %zu files of the earlier run in %s", removed,
+                            directory.string().c_str()));
 
         io::RunDescription description;
         description.restitution = restitution_coefficient(config.material.normal_damping);
@@ -466,12 +499,19 @@ void add_pour_command(CLI::App& app, int& exit_code) {
         ->type_name("DIR");
     command->add_option("--threads", options->threads, "Worker threads, 0 = all (run.threads)");
     command->add_option("--seed", options->seed, "Random seed of the insertion (run.seed)");
+    auto* force = command->add_flag(
+        "--force", options->force,
+        "Replace a run already in the --out directory (refused without it): first remove the files "
+        "cylpack wrote there (config.toml, packing.csv, contacts.csv, summary.json, log.txt, "
+        "checkpoints, VTK files and frames/, the analysis files, report/'s pictures and pages), and "
+        "nothing else");
     command
         ->add_option("--resume", options->resume,
                      "Continue the run in DIR from DIR/checkpoint.bin with DIR/config.toml to the "
                      "same bits as an uninterrupted run; --set may change only run.max_time, "
                      "run.max_steps, run.threads and run.checkpoint_interval")
-        ->type_name("DIR");
+        ->type_name("DIR")
+        ->excludes(force);
     command->add_flag("--no-report", options->no_report,
                       "Do not make the report at the end (output.report); the analysis still "
                       "runs when output.analysis is on");

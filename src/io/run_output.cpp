@@ -193,6 +193,97 @@ std::string summary_json(const RunSummary& summary, const RunDescription& d,
     return j.dump(2) + "\n";
 }
 
+namespace {
+
+// The names of the top of a run directory that pour and analyze write (analyze_run.cpp's
+// analysis_csv_files and write_analysis for the analysis).
+constexpr std::string_view run_file_names[] = {
+    "config.toml", "packing.csv", "contacts.csv", "summary.json", "log.txt", "checkpoint.bin",
+    "checkpoint_at_error.bin", "particles.pvd", "contacts.pvd", "surfaces.vtp",
+    "analysis.json", "density_profile.csv", "rdf.csv", "rdf_local.csv", "theta_z_hist.csv",
+    "theta_z_hist_bottom.csv", "abs_theta_z_hist.csv", "abs_theta_z_hist_bottom.csv",
+    "coordination_hist.csv", "scenario_fractions.csv", "stack_sizes.csv",
+    "force_pdf_linear.csv", "force_pdf_log.csv", "force_profile.csv",
+    "excluded_volume_curves.csv", "particle_measures.csv"};
+
+std::string_view without_tmp(std::string_view name) {
+    return name.ends_with(".tmp") ? name.substr(0, name.size() - 4) : name;
+}
+
+// particles_<digits>.vtp or contacts_<digits>.vtp (pour_command.cpp's frame names).
+bool is_frame_name(std::string_view name) {
+    name = without_tmp(name);
+    for (std::string_view prefix : {"particles_", "contacts_"}) {
+        if (!name.starts_with(prefix) || !name.ends_with(".vtp")) continue;
+        const std::string_view digits = name.substr(prefix.size(), name.size() - prefix.size() - 4);
+        return !digits.empty() && std::all_of(digits.begin(), digits.end(),
+                                              [](char c) { return c >= '0' && c <= '9'; });
+    }
+    return false;
+}
+
+// What tools/report.py and tools/render_bed.py write into report/.
+bool is_report_name(std::string_view name) {
+    name = without_tmp(name);
+    for (std::string_view extension : {".html", ".png", ".svg", ".pdf", ".pov"})
+        if (name.size() > extension.size() && name.ends_with(extension)) return true;
+    return false;
+}
+
+bool is_run_file_name(std::string_view name) {
+    name = without_tmp(name);
+    return std::find(std::begin(run_file_names), std::end(run_file_names), name) !=
+           std::end(run_file_names);
+}
+
+// The regular files (or symlinks) of folder whose names `wanted` accepts.
+void add_files(const std::filesystem::path& folder, bool (*wanted)(std::string_view),
+               std::vector<std::filesystem::path>& out) {
+    std::error_code error;
+    if (!std::filesystem::is_directory(folder, error)) return;
+    for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
+        const auto status = entry.symlink_status(error);
+        if (error || std::filesystem::is_directory(status)) continue;
+        if (wanted(entry.path().filename().string())) out.push_back(entry.path());
+    }
+}
+
+}  // namespace
+
+RunDirectoryState run_directory_state(const std::filesystem::path& directory) {
+    std::error_code error;
+    if (std::filesystem::exists(directory / "summary.json", error))
+        return RunDirectoryState::finished;
+    if (std::filesystem::exists(directory / "checkpoint.bin", error))
+        return RunDirectoryState::interrupted;
+    return RunDirectoryState::empty;
+}
+
+std::vector<std::filesystem::path> run_files(const std::filesystem::path& directory) {
+    std::vector<std::filesystem::path> files;
+    add_files(directory, is_run_file_name, files);
+    add_files(directory / "frames", is_frame_name, files);
+    add_files(directory / "report", is_report_name, files);
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+std::size_t remove_run_files(const std::filesystem::path& directory) {
+    const std::vector<std::filesystem::path> files = run_files(directory);
+    for (const auto& file : files) {
+        std::error_code error;
+        std::filesystem::remove(file, error);
+        if (error)
+            throw std::runtime_error("cannot remove " + file.string() + ": " + error.message());
+    }
+    for (const char* folder : {"frames", "report"}) {
+        std::error_code error;
+        if (std::filesystem::is_empty(directory / folder, error) && !error)
+            std::filesystem::remove(directory / folder, error);
+    }
+    return files.size();
+}
+
 RunLog::RunLog(const std::filesystem::path& path)
     : file_(path, std::ios::app), terminal_(isatty(STDERR_FILENO) != 0) {
     if (!file_) throw std::runtime_error("cannot open " + path.string());

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "engine/simulation.hpp"
 #include "io/vtk_writer.hpp"
@@ -61,6 +62,25 @@ struct RunDescription {
 
 std::string summary_json(const RunSummary& summary, const RunDescription& description,
                          const Simulation& simulation);
+
+// What a directory given to `cylpack pour --out` holds: a finished run (summary.json), an
+// interrupted one (checkpoint.bin without summary.json), or neither.
+enum class RunDirectoryState { empty, finished, interrupted };
+RunDirectoryState run_directory_state(const std::filesystem::path& directory);
+
+// The files of a run directory that cylpack itself writes, those of them present in directory:
+// config.toml, packing.csv, contacts.csv, summary.json, log.txt, checkpoint.bin,
+// checkpoint_at_error.bin, particles.pvd, contacts.pvd, surfaces.vtp, analysis.json and the
+// analysis's CSV files (`cylpack analyze --help`), frames/particles_<n>.vtp and
+// frames/contacts_<n>.vtp, and in report/ the index.html, plots, scenes and pictures (*.html,
+// *.png, *.svg, *.pdf, *.pov) of `cylpack report`; each also as the "<name>.tmp" an interrupted
+// write leaves. Any other file (a user's notes, the sweep's sweep_child.log, run.lock) is not in
+// the list. Sorted.
+std::vector<std::filesystem::path> run_files(const std::filesystem::path& directory);
+
+// Removes run_files(directory), then frames/ and report/ if that left them empty; returns how
+// many files it removed. Throws std::runtime_error naming a file it cannot remove.
+std::size_t remove_run_files(const std::filesystem::path& directory);
 
 // Lines to the terminal (stderr) and to log.txt alike; transient() only to a terminal.
 class RunLog {
