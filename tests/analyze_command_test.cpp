@@ -345,6 +345,35 @@ TEST_F(AnalyzeCommand, BadContactsAreNamed) {
         << run.err;
 }
 
+// A contacts.csv cut at a row boundary reads without a syntax error; summary.json's counts show
+// it. The independent truth is the lattice's contacts counted by construction: 11 face-face
+// pairs in each of the 16 columns, 2 band pairs per disk of each of the 12 layers, and the 16
+// bottom disks on the floor; without the last layer's 32 band rows, 528 pairs are left.
+TEST_F(AnalyzeCommand, ContactsCutAtARowBoundaryAreRefused) {
+    const int columns = columns_per_side * columns_per_side;
+    const int pairs = columns * (layers - 1) + 2 * columns * layers;
+    ASSERT_EQ(pairs, 560);
+    write_text(dir_ / "summary.json", "{\"settle_reason\": \"settled\", \"steps\": 1, "
+                                      "\"pair_contacts\": 560, \"wall_contacts\": 16}\n");
+    const CommandResult whole = analyze();
+    ASSERT_EQ(whole.status, 0) << whole.err;
+
+    const std::string text = contacts_text(lattice_);
+    std::size_t end = text.size() - 1;  // before the last newline
+    for (int rows = 0; rows < 2 * columns; ++rows) end = text.rfind('\n', end - 1);
+    write_text(dir_ / "contacts.csv", text.substr(0, end + 1));
+    fs::remove(dir_ / "analysis.json");
+    const CommandResult cut = analyze();
+    EXPECT_EQ(cut.status, 2);
+    EXPECT_NE(cut.err.find((dir_ / "contacts.csv").string() +
+                           ": expected 560 particle-particle and 16 wall rows (pair_contacts and "
+                           "wall_contacts of " +
+                           (dir_ / "summary.json").string() + "), found 528 and 16"),
+              std::string::npos)
+        << cut.err;
+    EXPECT_FALSE(fs::exists(dir_ / "analysis.json"));
+}
+
 TEST_F(AnalyzeCommand, BadHeaderIsNamed) {
     write_text(dir_ / "contacts.csv", "i,j,overlap\n0,1,0\n");
     const CommandResult run = analyze();

@@ -338,4 +338,28 @@ TEST(PourCommand, FinishedRunIsReplacedOnlyWithForceAndOnlyItsFilesGo) {
     std::filesystem::remove_all(reference);
 }
 
+// A run stopped on an error (a runaway: 60 m/s into a 0.5 m box) records in summary.json the
+// contacts of the state contacts.csv lists, so that the analysis's cross-check holds for it too.
+// The independent truth is contacts.csv's own rows.
+TEST(PourCommand, StoppedRunRecordsTheContactsItLists) {
+    const auto directory = fresh_directory("stopped_counts");
+    const auto log = directory.string() + ".out";
+    EXPECT_NE(run("--set particles.count=200 --set box.width_x=0.06 --set box.width_y=0.06 "
+                  "--set box.height=0.5 --set insertion.initial_speed=60 --threads 1 "
+                  "--no-analysis --out " + directory.string(),
+                  log),
+              0);
+    const auto summary = nlohmann::json::parse(read_file(directory / "summary.json"));
+    ASSERT_EQ(summary["settle_reason"], "error") << read_file(log);
+    std::size_t pairs = 0, walls = 0;
+    std::istringstream rows(read_file(directory / "contacts.csv"));
+    std::string line;
+    std::getline(rows, line);  // the header
+    while (std::getline(rows, line)) ++(line.find(",-1,wall,") != std::string::npos ? walls : pairs);
+    EXPECT_GT(pairs, 0u);
+    EXPECT_EQ(summary["pair_contacts"].get<std::size_t>(), pairs);
+    EXPECT_EQ(summary["wall_contacts"].get<std::size_t>(), walls);
+    std::filesystem::remove_all(directory);
+}
+
 }  // namespace

@@ -36,7 +36,9 @@ each atomically (temporary file and rename):
                             stack_0.05,stack_0.1,stack_0.15   (stack index or -1; for pictures)
 The slab runs from 2 d_p to H_max - 2 d_p (H_max: top of the highest particle minus d_p) unless
 --slab-bottom/--slab-top say otherwise. Errors (missing files, bad headers, malformed numbers,
-unknown scenario labels, ids out of range) name file, line and column; the exit status is 2.
+unknown scenario labels, ids out of range) name file, line and column, and a contacts.csv whose
+rows are not the pair_contacts and wall_contacts of RUN/summary.json (a file cut short) names the
+counts expected and found; the exit status is 2.
 )";
 
 struct AnalyzeArguments {

@@ -447,6 +447,9 @@ int run_pour(const PourOptions& options) {
             summary.particle_count = simulation.size();
             summary.max_overlap = simulation.max_overlap();
             summary.kinetic_energy = simulation.kinetic_energy();
+            // The contacts of the state at the stop, which contacts.csv lists.
+            summary.pair_contacts = simulation.progress().pair_contacts;
+            summary.wall_contacts = simulation.progress().wall_contacts;
             log.line(std::string("cylpack pour: run stopped: ") + e.what());
             status = 3;
             const std::filesystem::path at_error = directory / "checkpoint_at_error.bin";

@@ -5,7 +5,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string_view>
 #include <system_error>
 
@@ -358,6 +361,40 @@ std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::pa
     return contacts;
 }
 
+namespace {
+
+// summary.json's count under key, when it is there as a non-negative integer.
+std::optional<std::size_t> recorded_count(const nlohmann::json& summary, const char* key) {
+    const auto found = summary.find(key);
+    if (found == summary.end() || !found->is_number_integer() || found->get<long long>() < 0)
+        return std::nullopt;
+    return found->get<std::size_t>();
+}
+
+}  // namespace
+
+void check_contact_counts(const std::filesystem::path& directory,
+                          const std::vector<analysis::ContactRecord>& contacts) {
+    const std::filesystem::path summary_path = directory / "summary.json";
+    std::ifstream in(summary_path, std::ios::binary);
+    if (!in) return;
+    const nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (summary.is_discarded() || !summary.is_object()) return;
+    const auto pairs = recorded_count(summary, "pair_contacts");
+    const auto walls = recorded_count(summary, "wall_contacts");
+    if (!pairs || !walls) return;
+    std::size_t wall_rows = 0;
+    for (const auto& c : contacts) wall_rows += c.j == analysis::wall_id ? 1 : 0;
+    const std::size_t pair_rows = contacts.size() - wall_rows;
+    if (pair_rows == *pairs && wall_rows == *walls) return;
+    throw RunReadError({(directory / "contacts.csv").string() + ": expected " +
+                        std::to_string(*pairs) + " particle-particle and " +
+                        std::to_string(*walls) + " wall rows (pair_contacts and wall_contacts of " +
+                        summary_path.string() + "), found " + std::to_string(pair_rows) +
+                        " and " + std::to_string(wall_rows) +
+                        ": the file is cut short, or is not this run's"});
+}
+
 RunData read_run(const std::filesystem::path& directory) {
     std::error_code ec;
     if (!std::filesystem::is_directory(directory, ec)) {
@@ -380,6 +417,7 @@ RunData read_run(const std::filesystem::path& directory) {
     }
     run.packing = read_packing_csv(directory / "packing.csv");
     run.contacts = read_contacts_csv(directory / "contacts.csv", run.packing.poses.size());
+    check_contact_counts(directory, run.contacts);
     return run;
 }
 

@@ -55,8 +55,17 @@ RunPacking read_packing_csv(const std::filesystem::path& path);
 std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::path& path,
                                                        std::size_t particle_count);
 
+// contacts.csv's rows against the counts pour recorded in directory/summary.json from the same
+// state (pair_contacts, wall_contacts): a file cut at a row boundary reads without a syntax
+// error, and only the counts show it. Throws RunReadError naming the file, the counts expected
+// and found; does nothing where summary.json is absent, does not parse or lacks the counts (a run
+// directory another tool wrote).
+void check_contact_counts(const std::filesystem::path& directory,
+                          const std::vector<analysis::ContactRecord>& contacts);
+
 // The whole run: config.toml through load_config (its ConfigError becomes a RunReadError that
-// names the file), then packing.csv and contacts.csv.
+// names the file), then packing.csv and contacts.csv, checked against summary.json's counts
+// (check_contact_counts).
 RunData read_run(const std::filesystem::path& directory);
 
 }  // namespace cylpack::io
