@@ -611,6 +611,24 @@ TEST_F(ConfigOnDisk, CommandWritesOutputFileAndResolvesOverrides) {
     EXPECT_EQ(config.box.width_x, 0.06);
 }
 
+// A directory opens as an empty stream, which parsed as the default config; the independent
+// truth is the file system's own kind of the path (a directory made here).
+TEST_F(ConfigOnDisk, DirectoryIsNotAConfigFile) {
+    const auto path = directory_ / "a_directory";
+    std::filesystem::create_directories(path);
+    try {
+        load_config(path);
+        FAIL() << "expected a ConfigError";
+    } catch (const ConfigError& error) {
+        expect_one_problem(error.problems(), {path.string() + ": is a directory"});
+    }
+    const CommandResult printed = run_command("config \"" + path.string() + "\"");
+    EXPECT_EQ(WEXITSTATUS(printed.status), 2);
+    EXPECT_NE(printed.output.find(path.string() + ": is a directory, not a config file"),
+              std::string::npos)
+        << printed.output;
+}
+
 // An invalid config is an input error: exit status 2 (DESIGN.md, "Exit codes of every command").
 TEST(ConfigCommand, BadConfigFailsWithTheMessage) {
     const CommandResult result = run_command("config --set particles.aspect_ration=2");

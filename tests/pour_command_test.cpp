@@ -210,6 +210,21 @@ TEST(PourCommand, InvalidConfigExitsWithTwo) {
     EXPECT_FALSE(std::filesystem::exists(directory / "log.txt"));
 }
 
+// A directory given as the case file is refused naming it (it read as an empty config, so the
+// defaults ran): exit status 2, and nothing is poured.
+TEST(PourCommand, DirectoryAsTheCaseFileIsRefused) {
+    const auto directory = fresh_directory("case_is_a_directory");
+    const auto case_directory = fresh_directory("a_directory");
+    std::filesystem::create_directories(case_directory);
+    const auto log = directory.string() + ".out";
+    EXPECT_EQ(run(case_directory.string() + " --out " + directory.string(), log), 2);
+    EXPECT_NE(read_file(log).find(case_directory.string() + ": is a directory, not a config file"),
+              std::string::npos)
+        << read_file(log);
+    EXPECT_FALSE(std::filesystem::exists(directory / "log.txt"));
+    std::filesystem::remove_all(case_directory);
+}
+
 TEST(PourCommand, ParticlesThatDoNotFitAreRefused) {
     const auto directory = fresh_directory("crowded");
     const auto log = directory.string() + ".out";

@@ -224,6 +224,15 @@ output.vtk_frames = false
     EXPECT_EQ(f.overrides[2].value, "output.vtk_frames=false");
 }
 
+// A directory opens as an empty stream, which parsed as the default sweep (the paper's 22 L/D).
+TEST(SweepFile, DirectoryIsNotASweepFile) {
+    const fs::path directory = fresh_directory("sweep_file_is_a_directory");
+    const std::string error = sweep_error_of([&] { load_sweep_file(directory); });
+    EXPECT_NE(error.find(directory.string() + ": is a directory, not a sweep file"),
+              std::string::npos)
+        << error;
+}
+
 TEST(SweepFile, ErrorsNameFileLineAndKey) {
     const std::string e = sweep_error_of([] {
         parse_sweep_file(R"([sweep]

@@ -783,6 +783,10 @@ Config load_config(const std::optional<std::filesystem::path>& file,
     Config config;
     std::string text;
     if (file) {
+        // An ifstream opens a directory and reads it as empty: the defaults, silently.
+        std::error_code error;
+        if (std::filesystem::is_directory(*file, error))
+            throw ConfigError({file->string() + ": is a directory, not a config file"});
         std::ifstream stream(*file, std::ios::binary);
         if (!stream) {
             throw ConfigError({file->string() + ": cannot read the config file" +

@@ -323,6 +323,10 @@ SweepFile parse_sweep_file(std::string_view text, std::string_view source_name,
 }
 
 SweepFile load_sweep_file(const std::filesystem::path& path) {
+    // An ifstream opens a directory and reads it as empty: the default sweep, silently.
+    std::error_code error;
+    if (std::filesystem::is_directory(path, error))
+        throw SweepError({path.string() + ": is a directory, not a sweep file"});
     std::ifstream stream(path, std::ios::binary);
     if (!stream)
         throw SweepError({path.string() + ": cannot read the sweep file" +
