@@ -333,6 +333,27 @@ TEST_F(PourResume, ResumedPourWritesTheSamePackingAsTheUninterruptedOne) {
     std::filesystem::remove_all(copy);
 }
 
+// --resume on a finished run (its checkpoint is the end state) has nothing to do: it says so,
+// exits 0 and leaves summary.json as the run wrote it (it rewrote it with a session of no steps,
+// rates 0). The independent truth is the uninterrupted pour's own summary.json, byte for byte.
+TEST_F(PourResume, FinishedRunIsLeftAsItIs) {
+    const auto copy = fresh_directory("finished");
+    std::filesystem::copy(*straight_, copy, std::filesystem::copy_options::recursive);
+    const std::string summary = read_file(*straight_ / "summary.json");
+    const std::string config = read_file(*straight_ / "config.toml");
+    for (const std::string more : {"", " --set run.max_steps=2400 --set run.threads=1"}) {
+        const std::string log = copy.string() + ".resume";
+        EXPECT_EQ(pour("--resume " + copy.string() + more, log), 0) << read_file(log);
+        EXPECT_NE(read_file(log).find("the run in " + copy.string() +
+                                      " is finished at step 2400"),
+                  std::string::npos)
+            << read_file(log);
+        EXPECT_EQ(read_file(copy / "summary.json"), summary) << more;
+        EXPECT_EQ(read_file(copy / "config.toml"), config) << more;
+    }
+    std::filesystem::remove_all(copy);
+}
+
 // The summary of a resumed run counts the wall time of every session (carried in the
 // checkpoint), and says where it resumed; the rates are the last session's.
 TEST_F(PourResume, ResumedSummaryCountsEverySessionsWallTime) {

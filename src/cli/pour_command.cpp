@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string_view>
@@ -141,6 +143,20 @@ io::ParticleFrameView frame_view(const Simulation& s) {
     view.radius = s.radii();
     view.length = s.lengths();
     return view;
+}
+
+// Whether directory/summary.json is the complete summary of a run that ended at `step` (pour
+// writes it at the end, after the last checkpoint), and not of a run stopped on an error.
+bool summary_is_at_step(const std::filesystem::path& directory, std::int64_t step) {
+    std::ifstream in(directory / "summary.json", std::ios::binary);
+    if (!in) return false;
+    const nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (summary.is_discarded() || !summary.is_object()) return false;
+    const auto reason = summary.find("settle_reason");
+    const auto steps = summary.find("steps");
+    return reason != summary.end() && reason->is_string() && *reason != "error" &&
+           steps != summary.end() && steps->is_number_integer() &&
+           steps->get<std::int64_t>() == step;
 }
 
 // What --resume found in the run directory: the config to continue with and the state.
@@ -316,8 +332,6 @@ int run_pour(const PourOptions& options) {
         if (description.time_step.warning)
             log.line("warning: the time step is above the recommended one; results may be inaccurate");
 
-        io::write_file_atomic(directory / "config.toml", to_toml(config));
-
         Simulation simulation(simulation_settings(config, description.time_step));
         description.threads = simulation.thread_count();
         // The analysis and report at the end keep to the same threads (OpenMP's default team).
@@ -330,12 +344,28 @@ int run_pour(const PourOptions& options) {
                          e.what());
                 return exit_input_error;
             }
+            // The checkpoint at the end of a finished run: nothing to continue, and its
+            // summary.json, which the run's own sessions wrote, stays as it is.
+            if (const std::optional<StopReason> stop = simulation.stop_before_step();
+                stop && summary_is_at_step(directory, simulation.step_count())) {
+                log.line(format(
+                    "cylpack pour: --resume: the run in %s is finished at step %lld (t = %.6g s; "
+                    "%s); its summary.json and files are left as they are%s",
+                    directory.string().c_str(), static_cast<long long>(simulation.step_count()),
+                    simulation.time(), stop_reason_name(*stop),
+                    *stop == StopReason::settled
+                        ? ""
+                        : " (--set run.max_time or run.max_steps beyond it to run on)"));
+                return 0;
+            }
             description.resumed_at_step = simulation.step_count();
             description.earlier_wall_time = resumed->checkpoint.wall_time;
             log.line(format("resumed from %s at step %lld (t = %.6g s)",
                             resumed->checkpoint_path.string().c_str(),
                             static_cast<long long>(simulation.step_count()), simulation.time()));
-        } else {
+        }
+        io::write_file_atomic(directory / "config.toml", to_toml(config));
+        if (!resumed) {
             try {
                 simulation.insert_particles(config);
             } catch (const SetupError& e) {

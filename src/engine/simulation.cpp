@@ -806,22 +806,25 @@ Progress Simulation::progress() const {
     return p;
 }
 
+std::optional<StopReason> Simulation::stop_before_step() const {
+    // A run restored from a checkpoint taken when it had settled is finished already.
+    if (settling_held()) return StopReason::settled;
+    if (settings_.max_steps > 0 && step_count_ >= settings_.max_steps)
+        return StopReason::step_limit;
+    // The time limit in whole steps, so that it does not depend on rounding of a running sum.
+    const auto time_steps =
+        static_cast<std::int64_t>(std::ceil(settings_.max_time / settings_.time_step - 1e-9));
+    if (step_count_ >= time_steps) return StopReason::time_limit;
+    return std::nullopt;
+}
+
 RunSummary Simulation::run(const std::function<void(const Simulation&)>& after_step) {
     const auto start = std::chrono::steady_clock::now();
     RunSummary summary;
     const std::int64_t first_step = step_count_;
-    // The time limit in whole steps, so that it does not depend on rounding of a running sum.
-    const auto time_steps =
-        static_cast<std::int64_t>(std::ceil(settings_.max_time / settings_.time_step - 1e-9));
-    // A run restored from a checkpoint taken when it had settled is finished already.
-    if (settling_held()) summary.reason = StopReason::settled;
-    while (!settling_held()) {
-        if (settings_.max_steps > 0 && step_count_ >= settings_.max_steps) {
-            summary.reason = StopReason::step_limit;
-            break;
-        }
-        if (step_count_ >= time_steps) {
-            summary.reason = StopReason::time_limit;
+    while (true) {
+        if (const std::optional<StopReason> stop = stop_before_step()) {
+            summary.reason = *stop;
             break;
         }
         step();

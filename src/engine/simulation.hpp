@@ -42,6 +42,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -252,6 +253,11 @@ class Simulation {
 
     // Steps until settled, max_time or max_steps; after_step (if set) runs after every step.
     RunSummary run(const std::function<void(const Simulation&)>& after_step = {});
+
+    // Why run() would return at once, without a step: settled and held, or at max_steps or
+    // max_time (a state restored from the checkpoint at the end of a finished run); nothing when
+    // it would step.
+    std::optional<StopReason> stop_before_step() const;
 
     Progress progress() const;
 
