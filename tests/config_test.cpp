@@ -629,6 +629,37 @@ TEST_F(ConfigOnDisk, DirectoryIsNotAConfigFile) {
         << printed.output;
 }
 
+// `config` judges run.time_step as `pour` does (it said "validated" for a step pour refuses):
+// the independent truth is pour's own verdict on the same --set, whose reason config must give
+// word for word, with where the step came from (the --set, or the case file).
+TEST_F(ConfigOnDisk, TimeStepThatPourRefusesIsRefused) {
+    const CommandResult config = run_command("config --set run.time_step=1.0");
+    EXPECT_EQ(WEXITSTATUS(config.status), 2) << config.output;
+    const std::string prefix = "cylpack config: --set run.time_step=1.0: run.time_step refused: ";
+    const auto at = config.output.find(prefix);
+    ASSERT_NE(at, std::string::npos) << config.output;
+    const std::string reason = config.output.substr(at + prefix.size());
+
+    const auto out = directory_ / "run";
+    const CommandResult pour =
+        run_command("pour --set run.time_step=1.0 --out \"" + out.string() + "\"");
+    EXPECT_EQ(WEXITSTATUS(pour.status), 2) << pour.output;
+    EXPECT_NE(pour.output.find("cylpack pour: --set run.time_step=1.0: run.time_step refused: " +
+                               reason),
+              std::string::npos)
+        << pour.output << "\nconfig said: " << reason;
+
+    const auto path = write("case.toml", "[run]\ntime_step = 1.0\n");
+    const CommandResult from_file = run_command("config \"" + path.string() + "\"");
+    EXPECT_EQ(WEXITSTATUS(from_file.status), 2);
+    EXPECT_NE(from_file.output.find("cylpack config: " + path.string() +
+                                    ": run.time_step refused: time step 1.000e+00 s is unstable"),
+              std::string::npos)
+        << from_file.output;
+    // A step pour accepts is printed as before.
+    EXPECT_EQ(WEXITSTATUS(run_command("config --set run.time_step=1e-5").status), 0);
+}
+
 // An invalid config is an input error: exit status 2 (DESIGN.md, "Exit codes of every command").
 TEST(ConfigCommand, BadConfigFailsWithTheMessage) {
     const CommandResult result = run_command("config --set particles.aspect_ration=2");

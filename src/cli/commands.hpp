@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cylpack::cli {
@@ -14,6 +15,11 @@ namespace cylpack::cli {
 // be used).
 inline constexpr int exit_run_failed = 1;
 inline constexpr int exit_input_error = 2;
+
+// Where the value of a config key came from, for a message: "--set key=value" for the last --set
+// of it, else the case file's path, else "the default config".
+std::string config_origin(std::string_view key, const std::string& case_file,
+                          const std::vector<std::string>& overrides);
 
 // Each adds its subcommand to app; when that subcommand runs, its exit status goes to exit_code.
 void add_contact_command(CLI::App& app, int& exit_code);

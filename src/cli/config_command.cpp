@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "engine/simulation.hpp"
 #include "io/config.hpp"
 
 namespace cylpack::cli {
@@ -30,10 +31,19 @@ int run_config(const ConfigOptions& options) {
             const std::optional<std::filesystem::path> file =
                 options.case_file.empty() ? std::nullopt
                                           : std::optional<std::filesystem::path>(options.case_file);
-            text = to_toml(load_config(file, options.overrides));
+            const Config config = load_config(file, options.overrides);
+            // The time step is judged against the config's impacts, as pour judges it, so that a
+            // config said to be valid is one that pour runs.
+            choose_time_step(config);
+            text = to_toml(config);
         }
     } catch (const ConfigError& error) {
         std::cerr << "cylpack config: " << error.what() << "\n";
+        return exit_input_error;
+    } catch (const SetupError& error) {
+        std::cerr << "cylpack config: "
+                  << config_origin("run.time_step", options.case_file, options.overrides) << ": "
+                  << error.what() << "\n";
         return exit_input_error;
     }
     if (options.output.empty()) {
@@ -50,6 +60,14 @@ int run_config(const ConfigOptions& options) {
 }
 
 }  // namespace
+
+std::string config_origin(std::string_view key, const std::string& case_file,
+                          const std::vector<std::string>& overrides) {
+    for (auto it = overrides.rbegin(); it != overrides.rend(); ++it)
+        if (it->starts_with(key) && it->size() > key.size() && (*it)[key.size()] == '=')
+            return "--set " + *it;
+    return case_file.empty() ? "the default config" : case_file;
+}
 
 void add_config_command(CLI::App& app, int& exit_code) {
     auto options = std::make_shared<ConfigOptions>();

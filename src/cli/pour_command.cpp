@@ -325,7 +325,10 @@ int run_pour(const PourOptions& options) {
         try {
             description.time_step = choose_time_step(config);
         } catch (const SetupError& e) {
-            log.line(std::string("cylpack pour: ") + e.what());
+            const std::string file =
+                resumed ? (directory / "config.toml").string() : options.case_file;
+            log.line("cylpack pour: " + config_origin("run.time_step", file, overrides) + ": " +
+                     e.what());
             return exit_input_error;
         }
         log.line(std::string("time step: ") + description.time_step.reason);
