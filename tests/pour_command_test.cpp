@@ -377,4 +377,37 @@ TEST(PourCommand, StoppedRunRecordsTheContactsItLists) {
     std::filesystem::remove_all(directory);
 }
 
+// The message at a runaway names checkpoint.bin as the last good state only where there is one.
+// The independent truth is the file system: stopped at step 15 or so, before the first periodic
+// checkpoint (every 0.1 s), there is none; with a checkpoint every step there is.
+TEST(PourCommand, RunawayNamesCheckpointBinOnlyWhenItExists) {
+    const std::string runaway =
+        "--set particles.count=200 --set box.width_x=0.06 --set box.width_y=0.06 "
+        "--set box.height=0.5 --set insertion.initial_speed=60 --threads 1 --no-analysis ";
+    for (const bool every_step : {false, true}) {
+        const auto directory = fresh_directory(every_step ? "runaway_checkpoints" : "runaway");
+        const auto log = directory.string() + ".out";
+        EXPECT_NE(run(runaway + "--set run.checkpoint_interval=" +
+                          (every_step ? "1e-6" : "0.1") + " --out " + directory.string(),
+                      log),
+                  0);
+        const std::string text = read_file(log);
+        ASSERT_NE(text.find("run stopped: overlap"), std::string::npos) << text;
+        EXPECT_NE(text.find("state at the stop written to " +
+                            (directory / "checkpoint_at_error.bin").string()),
+                  std::string::npos)
+            << text;
+        const auto checkpoint = directory / "checkpoint.bin";
+        EXPECT_EQ(std::filesystem::exists(checkpoint), every_step);
+        EXPECT_EQ(text.find(checkpoint.string() + " keeps the last good state") !=
+                      std::string::npos,
+                  every_step)
+            << text;
+        if (!every_step) {
+            EXPECT_NE(text.find("no checkpoint was written before it"), std::string::npos) << text;
+        }
+        std::filesystem::remove_all(directory);
+    }
+}
+
 }  // namespace

@@ -487,8 +487,16 @@ int run_pour(const PourOptions& options) {
             status = 3;
             const std::filesystem::path at_error = directory / "checkpoint_at_error.bin";
             write_checkpoint(simulation, at_error);
-            log.line("state at the stop written to " + at_error.string() + "; " +
-                     checkpoint_path.string() + " keeps the last good state");
+            // checkpoint.bin is there only once a periodic checkpoint has been written.
+            std::error_code exists_error;
+            if (std::filesystem::exists(checkpoint_path, exists_error))
+                log.line("state at the stop written to " + at_error.string() + "; " +
+                         checkpoint_path.string() + " keeps the last good state");
+            else
+                log.line(format("state at the stop written to %s; no checkpoint was written "
+                                "before it (run.checkpoint_interval = %.6g s), so none holds an "
+                                "earlier state",
+                                at_error.string().c_str(), config.run.checkpoint_interval));
         }
         if (status == 0 && checkpoint_every > 0) write_checkpoint(simulation, checkpoint_path);
         if (series && status == 0 && simulation.step_count() % frame_every != 0) write_frame(simulation);
