@@ -431,6 +431,55 @@ TEST(SweepAggregate, MeanAndSpreadPerAspectRatio) {
     EXPECT_EQ(per_case.rows[2].fields[0], "ar2.0");
 }
 
+// A failed case is listed in both tables (it was only in sweep.json): in sweep_cases.csv with its
+// state and failure and no numbers, in sweep.csv as counted under `failed` at its L/D, with a row
+// of its own where it is the only case, and never in the means, which stay the done cases' own
+// (the hand-written 0.60 at L/D 0.5).
+TEST(SweepAggregate, FailedCasesAreListedWithTheirState) {
+    const fs::path d = fresh_directory("aggregate_failed");
+    write_fake_case(d / "ar0.5", 0.60, 6.0, 3, "settled", 10);
+    fs::create_directories(d / "ar0.5_r1");
+    write_text(d / "ar0.5_r1" / "summary.json",
+               R"({"settle_reason": "error", "error": "NaN", "steps": 3, "source_revision": "r1"})");
+    fs::create_directories(d / "ar2.0");  // a pour that ended without summary.json
+    std::vector<CaseScalars> cases{read_case_scalars(d / "ar0.5", 0.5, 0, 1),
+                                   failed_case_scalars(d / "ar0.5_r1", 0.5, 1, 7, "NaN"),
+                                   failed_case_scalars(d / "ar2.0", 2.0, 0, 1,
+                                                       "pour: exit status 1")};
+    const auto table = cylpack::io::parse_csv(sweep_csv(cases));
+    ASSERT_EQ(table.rows.size(), 2u);
+    EXPECT_EQ(field(table, 0, "aspect_ratio"), 0.5);
+    EXPECT_EQ(field(table, 0, "cases"), 1);
+    EXPECT_EQ(field(table, 0, "failed"), 1);
+    EXPECT_NEAR(field(table, 0, "packing.packing_density.mean"), 0.60, 1e-12);
+    EXPECT_EQ(field(table, 0, "packing.packing_density.n"), 1);
+    EXPECT_EQ(field(table, 1, "aspect_ratio"), 2.0);
+    EXPECT_EQ(field(table, 1, "cases"), 0);
+    EXPECT_EQ(field(table, 1, "failed"), 1);
+    EXPECT_TRUE(std::isnan(field(table, 1, "packing.packing_density.mean")));
+
+    const auto per_case = cylpack::io::parse_csv(sweep_cases_csv(cases));
+    ASSERT_EQ(per_case.rows.size(), 3u);
+    const auto text = [&](std::size_t row, const std::string& column) {
+        for (std::size_t k = 0; k < per_case.header.fields.size(); ++k)
+            if (per_case.header.fields[k] == column) return per_case.rows.at(row).fields.at(k);
+        ADD_FAILURE() << "no column " << column;
+        return std::string();
+    };
+    EXPECT_EQ(text(0, "name"), "ar0.5");
+    EXPECT_EQ(text(0, "state"), "done");
+    EXPECT_EQ(text(1, "name"), "ar0.5_r1");
+    EXPECT_EQ(text(1, "state"), "failed");
+    EXPECT_EQ(text(1, "failure"), "NaN");
+    EXPECT_EQ(text(1, "settle_reason"), "error");
+    EXPECT_EQ(text(1, "source_revision"), "r1");
+    EXPECT_EQ(text(1, "seed"), "7");
+    EXPECT_EQ(text(1, "packing.packing_density"), "");
+    EXPECT_EQ(text(2, "name"), "ar2.0");
+    EXPECT_EQ(text(2, "state"), "failed");
+    EXPECT_EQ(text(2, "failure"), "pour: exit status 1");
+}
+
 // ---------------------------------------------------------------------------------------------
 // End to end: two aspect ratios of 60 cylinders for 0.35 s of simulated time each
 
@@ -656,6 +705,45 @@ TEST(SweepCommand, SecondSweepInTheSameDirectoryIsRefused) {
     EXPECT_NE(r.err.find("another sweep is running in " + out.string()), std::string::npos)
         << r.err;
     EXPECT_FALSE(fs::exists(out / "ar0.5")) << r.out;
+}
+
+// Through the command: a sweep whose one case failed in an earlier invocation (summary.json says
+// the run stopped on an error) and whose other is done. Nothing pours; the exit status is 3 (a
+// case failed), and both tables list the failed case (before, only sweep.json did). The cases are
+// written by hand from the plan, as in ReplicasBeyondThePlanFoundDoneAreCounted.
+TEST(SweepCommand, FailedCasesAreInBothTables) {
+    const fs::path out = fresh_directory("failed_tables") / "sweep";
+    SweepSettings settings;
+    settings.aspect_ratios = {0.5, 1.0};
+    for (const char* set : {"particles.count=60", "box.width_x=0.035", "box.width_y=0.035",
+                            "box.height=0.25", "run.max_time=0.35", "output.vtk_frames=false",
+                            "run.checkpoint_interval=0.1"})
+        settings.overrides.push_back({set, std::string("--set ") + set});
+    const SweepPlan plan = plan_sweep(settings);
+    ASSERT_EQ(plan.cases.size(), 2u);
+    for (const auto& c : plan.cases) {
+        fs::create_directories(out / c.name);
+        write_text(out / c.name / "config.toml", cylpack::to_toml(c.config));
+    }
+    write_text(out / "ar0.5" / "summary.json",
+               R"({"settle_reason": "error", "error": "overlap too large", "steps": 5})");
+    write_text(out / "ar1.0" / "summary.json", R"({"settle_reason": "settled", "steps": 10})");
+    write_text(out / "ar1.0" / "analysis.json", R"({"packing": {"packing_density": 0.61}})");
+
+    const auto r = sweep(out, "--no-report");
+    EXPECT_EQ(r.status, 3) << r.out << r.err;
+    EXPECT_NE(r.out.find("1 done, 0 to run, 1 failed before"), std::string::npos) << r.out;
+    const auto table = cylpack::io::parse_csv(read_text(out / "sweep.csv"));
+    ASSERT_EQ(table.rows.size(), 2u) << read_text(out / "sweep.csv");
+    EXPECT_EQ(field(table, 0, "aspect_ratio"), 0.5);
+    EXPECT_EQ(field(table, 0, "cases"), 0);
+    EXPECT_EQ(field(table, 0, "failed"), 1);
+    EXPECT_EQ(field(table, 1, "failed"), 0);
+    EXPECT_NEAR(field(table, 1, "packing.packing_density.mean"), 0.61, 1e-12);
+    const std::string per_case = read_text(out / "sweep_cases.csv");
+    EXPECT_NE(per_case.find("\nar0.5,0.5,0,1,error,,failed,overlap too large,"), std::string::npos)
+        << per_case;
+    EXPECT_NE(per_case.find("\nar1.0,1,0,1,settled,,done,,"), std::string::npos) << per_case;
 }
 
 }  // namespace

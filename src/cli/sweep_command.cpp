@@ -59,9 +59,11 @@ changes the packing) stops the sweep before anything runs. A run that stopped on
 reported as failed and not rerun (delete its directory to try again).
 
 Outputs in DIR: sweep.json (plan and state of every case, updated as cases finish), sweep.csv (one
-row per L/D: every scalar of analysis.json and summary.json ("pour.*") as .mean, .std (sample,
-n-1) and .n over the replicas), sweep_cases.csv (one row per case), report/ (figures per paper
-figure and index.html, by tools/sweep_report.py; needs python3-matplotlib).
+row per L/D: the done cases, settled ones and failed ones, then every scalar of analysis.json and
+summary.json ("pour.*") as .mean, .std (sample, n-1) and .n over the done replicas),
+sweep_cases.csv (one row per case, a failed one with its state and failure and no numbers),
+report/ (figures per paper figure and index.html, by tools/sweep_report.py; needs
+python3-matplotlib).
 
 Sweep file (all optional):
   [sweep]
@@ -684,12 +686,20 @@ int run_sweep(const SweepOptions& options) {
         return 130;
     }
 
-    // Aggregation over the done cases.
+    // Aggregation over the done cases; the failed ones are listed with their failure.
     std::vector<sweep::CaseScalars> scalars;
-    for (const CaseRun* r : runner.all_cases())
-        if (r->inspection.state == CaseState::done)
+    bool any_done = false;
+    for (const CaseRun* r : runner.all_cases()) {
+        if (r->inspection.state == CaseState::done) {
             scalars.push_back(sweep::read_case_scalars(r->directory, r->plan->aspect_ratio,
                                                        r->plan->replica, r->plan->seed));
+            any_done = true;
+        } else if (r->inspection.state == CaseState::failed) {
+            scalars.push_back(sweep::failed_case_scalars(
+                r->directory, r->plan->aspect_ratio, r->plan->replica, r->plan->seed,
+                r->failure.empty() ? r->inspection.detail : r->failure));
+        }
+    }
     try {
         io::write_file_atomic(directory / "sweep.csv", sweep::sweep_csv(scalars));
         io::write_file_atomic(directory / "sweep_cases.csv", sweep::sweep_cases_csv(scalars));
@@ -703,7 +713,7 @@ int run_sweep(const SweepOptions& options) {
               << "; wrote " << (directory / "sweep.csv").string() << " and "
               << (directory / "sweep_cases.csv").string() << std::endl;
 
-    if (report && !scalars.empty()) {
+    if (report && any_done) {
         const auto script = report_script(executable);
         if (!script) {
             std::cout << "sweep: report skipped: tools/sweep_report.py not found (set "

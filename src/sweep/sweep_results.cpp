@@ -220,6 +220,22 @@ CaseScalars read_case_scalars(const std::filesystem::path& directory, double asp
     return c;
 }
 
+CaseScalars failed_case_scalars(const std::filesystem::path& directory, double aspect_ratio,
+                                int replica, std::int64_t seed, std::string failure) {
+    CaseScalars c;
+    c.name = directory.filename().string();
+    c.aspect_ratio = aspect_ratio;
+    c.replica = replica;
+    c.seed = seed;
+    c.state = case_state_name(CaseState::failed);
+    c.failure = std::move(failure);
+    if (const auto summary = read_json(directory / "summary.json")) {
+        c.settle_reason = summary->value("settle_reason", std::string());
+        c.source_revision = summary->value("source_revision", std::string());
+    }
+    return c;
+}
+
 Spread spread(const std::vector<double>& values) {
     Spread s;
     double sum = 0.0;
@@ -248,7 +264,7 @@ std::string sweep_csv(const std::vector<CaseScalars>& cases) {
     std::sort(ratios.begin(), ratios.end());
     ratios.erase(std::unique(ratios.begin(), ratios.end()), ratios.end());
 
-    std::vector<std::string> header{"aspect_ratio", "cases", "settled"};
+    std::vector<std::string> header{"aspect_ratio", "cases", "settled", "failed"};
     for (const auto& key : keys) {
         header.push_back(key + ".mean");
         header.push_back(key + ".std");
@@ -256,18 +272,20 @@ std::string sweep_csv(const std::vector<CaseScalars>& cases) {
     }
     std::string text = record(header);
     for (double ratio : ratios) {
-        int count = 0, settled = 0;
+        int count = 0, settled = 0, failed = 0;
         for (const auto& c : cases)
-            if (c.aspect_ratio == ratio) {
+            if (c.aspect_ratio == ratio && c.state != "done") {
+                ++failed;
+            } else if (c.aspect_ratio == ratio) {
                 ++count;
                 settled += c.settle_reason == "settled" ? 1 : 0;
             }
         std::vector<std::string> row{io::format_number(ratio), std::to_string(count),
-                                     std::to_string(settled)};
+                                     std::to_string(settled), std::to_string(failed)};
         for (const auto& key : keys) {
             std::vector<double> values;
             for (const auto& c : cases)
-                if (c.aspect_ratio == ratio)
+                if (c.aspect_ratio == ratio && c.state == "done")
                     if (auto v = value_of(c, key)) values.push_back(*v);
             const Spread s = spread(values);
             row.push_back(number_or_empty(s.mean));
@@ -281,8 +299,8 @@ std::string sweep_csv(const std::vector<CaseScalars>& cases) {
 
 std::string sweep_cases_csv(const std::vector<CaseScalars>& cases) {
     const std::vector<std::string> keys = quantity_order(cases);
-    std::vector<std::string> header{"name",          "aspect_ratio",   "replica", "seed",
-                                    "settle_reason", "source_revision"};
+    std::vector<std::string> header{"name",          "aspect_ratio",    "replica", "seed",
+                                    "settle_reason", "source_revision", "state",   "failure"};
     header.insert(header.end(), keys.begin(), keys.end());
     std::string text = record(header);
     std::vector<const CaseScalars*> sorted;
@@ -294,7 +312,8 @@ std::string sweep_cases_csv(const std::vector<CaseScalars>& cases) {
     for (const CaseScalars* c : sorted) {
         std::vector<std::string> row{c->name, io::format_number(c->aspect_ratio),
                                      std::to_string(c->replica), std::to_string(c->seed),
-                                     c->settle_reason, c->source_revision};
+                                     c->settle_reason, c->source_revision, c->state,
+                                     c->failure};
         for (const auto& key : keys) {
             const auto v = value_of(*c, key);
             row.push_back(v ? number_or_empty(*v) : "");

@@ -69,7 +69,7 @@ CaseInspection inspect_case(const std::filesystem::path& directory, const Config
 std::vector<std::pair<std::string, double>> flatten_scalars(const nlohmann::ordered_json& json,
                                                             const std::string& prefix = "");
 
-// One finished case's scalars.
+// One finished case's scalars: a done case's numbers, or a failed case's state and failure.
 struct CaseScalars {
     std::string name;
     double aspect_ratio = 0.0;
@@ -77,12 +77,19 @@ struct CaseScalars {
     std::int64_t seed = 0;
     std::string settle_reason;
     std::string source_revision;  // of the binary that wrote summary.json; empty before session 10
+    std::string state = "done";   // case_state_name: "done", or "failed" (no values then)
+    std::string failure;          // why a failed case failed
     std::vector<std::pair<std::string, double>> values;  // analysis.json, then "pour.*" (summary)
 };
 
 // analysis.json and summary.json of a done case directory.
 CaseScalars read_case_scalars(const std::filesystem::path& directory, double aspect_ratio,
                               int replica, std::int64_t seed);
+
+// A failed case, state "failed": its name, settle reason and source revision (from its
+// summary.json where there is one), the failure as given, and no values.
+CaseScalars failed_case_scalars(const std::filesystem::path& directory, double aspect_ratio,
+                                int replica, std::int64_t seed, std::string failure);
 
 // Mean and sample standard deviation (n - 1; NaN for n < 2) of the finite values.
 struct Spread {
@@ -92,13 +99,15 @@ struct Spread {
 };
 Spread spread(const std::vector<double>& values);
 
-// sweep.csv: one row per aspect ratio (ascending), columns aspect_ratio, cases, settled, then
-// per quantity `<key>.mean`, `<key>.std`, `<key>.n` (quantities in first-seen order; an empty
-// field where no case has the quantity, or std with n < 2).
+// sweep.csv: one row per aspect ratio (ascending) of any case, done or failed; columns
+// aspect_ratio, cases (the done ones, which the numbers are over), settled, failed (the failed
+// ones, named in sweep_cases.csv), then per quantity `<key>.mean`, `<key>.std`, `<key>.n`
+// (quantities in first-seen order; an empty field where no case has the quantity, or std with
+// n < 2).
 std::string sweep_csv(const std::vector<CaseScalars>& cases);
 
-// sweep_cases.csv: one row per case, every quantity raw (columns name, aspect_ratio, replica,
-// seed, settle_reason, then the keys).
+// sweep_cases.csv: one row per case, done or failed, every quantity raw (columns name,
+// aspect_ratio, replica, seed, settle_reason, source_revision, state, failure, then the keys).
 std::string sweep_cases_csv(const std::vector<CaseScalars>& cases);
 
 }  // namespace cylpack::sweep
