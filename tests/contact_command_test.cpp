@@ -291,6 +291,33 @@ TEST_F(ContactCommand, FailedRunLeavesAnExistingOutputUntouched) {
     EXPECT_EQ(read_text(path("out.csv")), "previous results\n");
 }
 
+// --output naming the input file, by the same path, another spelling of it, a symlink or a hard
+// link, is refused with exit status 2 and the input left as it was (the results replaced it). The
+// independent truth is the input's bytes, read back; a distinct output is still written.
+TEST_F(ContactCommand, OutputThatIsTheInputIsRefused) {
+    const std::string input = input_header + "\n" + stacked_row + "\n";
+    write_text(path("in.csv"), input);
+    fs::create_directories(path("sub"));
+    fs::create_symlink(path("in.csv"), path("link.csv"));
+    fs::create_hard_link(path("in.csv"), path("hard.csv"));
+    for (const fs::path& output : {path("in.csv"), path("sub") / ".." / "in.csv", path("link.csv"),
+                                   path("hard.csv")}) {
+        const CommandResult run = cylpack("contact -i '" + path("in.csv").string() + "' -o '" +
+                                          output.string() + "'");
+        EXPECT_EQ(run.status, 2) << output;
+        EXPECT_NE(run.err.find("the output file '" + output.string() + "' is the input file '" +
+                               path("in.csv").string() + "'"),
+                  std::string::npos)
+            << run.err;
+        EXPECT_EQ(read_text(path("in.csv")), input) << output;
+        EXPECT_TRUE(fs::is_symlink(path("link.csv")));
+    }
+    const CommandResult other = cylpack("contact -i '" + path("link.csv").string() + "' -o '" +
+                                        path("out.csv").string() + "'");
+    EXPECT_EQ(other.status, 0) << other.err;
+    EXPECT_EQ(read_text(path("in.csv")), input);
+}
+
 TEST_F(ContactCommand, EveryBadRowIsReportedNotJustTheFirst) {
     const std::string bad1 = "a,x,0,0,1,0,0,0,0.005,0.01,0,0,0.0099,1,0,0,0,0.005,0.01";
     const std::string bad2 = "b,0,0,0,1,0,0,0,0.005,0.01,0,0,0.0099,1,0,0,0,0.005,0";

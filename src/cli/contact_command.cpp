@@ -76,7 +76,8 @@ Errors: any problem in the input (missing or duplicate header fields, a row with
 many fields, a malformed or non-finite number, R or L not positive, a quaternion not of unit
 length, an empty file) is reported on standard error with the file, line and column, and the
 command exits with status 2 without creating or changing the output file. The output is written
-to a temporary file beside it and renamed into place, so it is either complete or untouched.
+to a temporary file beside it and renamed into place, so it is either complete or untouched. An
+output that is the input file (by any path or link) is refused the same way.
 )";
 
 struct Pair {
@@ -257,6 +258,16 @@ bool write_atomically(const std::string& path, const std::string& content, std::
 
 int run_contact(const std::string& input, const std::string& output, double flat_smoothing) {
     const std::string source = input == "-" ? "<stdin>" : input;
+    // The output renamed over the input would replace the pairs by their results. The same file
+    // under another path, through a symlink or a hard link, is the same device and inode.
+    if (input != "-" && output != "-") {
+        std::error_code error;
+        if (std::filesystem::equivalent(input, output, error) && !error) {
+            std::cerr << "cylpack contact: the output file '" << output << "' is the input file '"
+                      << input << "'; give another --output\n";
+            return 2;
+        }
+    }
     io::CsvTable table;
     try {
         if (input == "-") {
