@@ -746,4 +746,28 @@ TEST(SweepCommand, FailedCasesAreInBothTables) {
     EXPECT_NE(per_case.find("\nar1.0,1,0,1,settled,,done,,"), std::string::npos) << per_case;
 }
 
+// A fresh case (nothing to keep: no complete summary.json, no checkpoint) that holds what a pour
+// killed before its first checkpoint left, and a summary.json cut short, is poured again: the
+// sweep's pour takes --force, which pour needs to overwrite a directory with a summary.json, and
+// which clears the old frames. The independent truth is the tiny pour's own settings: no VTK
+// frames at all, so any frame in the case afterwards is the old one's.
+TEST(SweepCommand, FreshCaseWithLeftoversIsPouredAgain) {
+    const fs::path out = fresh_directory("leftovers") / "sweep";
+    fs::create_directories(out / "ar1.0" / "frames");
+    write_text(out / "ar1.0" / "summary.json", "{\"settle_reason\": \"sett");
+    write_text(out / "ar1.0" / "frames" / "particles_000099.vtp", "old frame");
+    write_text(out / "ar1.0" / "notes.txt", "mine");
+    const auto r = run_captured(CYLPACK_BINARY,
+                                "sweep --aspect-ratios 1 " + tiny_sets + "--no-report --out '" +
+                                    out.string() + "'",
+                                out.string() + "_capture");
+    ASSERT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find("0 done, 1 to run"), std::string::npos) << r.out;
+    EXPECT_TRUE(fs::exists(out / "ar1.0" / "analysis.json"));
+    EXPECT_FALSE(fs::exists(out / "ar1.0" / "frames")) << "the old run's frames are left";
+    EXPECT_EQ(read_text(out / "ar1.0" / "notes.txt"), "mine");
+    EXPECT_NE(read_text(out / "ar1.0" / "sweep_child.log").find(" --force --out "),
+              std::string::npos);
+}
+
 }  // namespace

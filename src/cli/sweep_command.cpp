@@ -47,7 +47,7 @@ using sweep::CaseState;
 
 constexpr const char* help_footer = R"(
 Every case is `cylpack pour [BASE] --set <SWEEP [set]> --set <--set> --set particles.aspect_ratio=X
---set run.seed=S --out DIR/<case>` then `cylpack analyze DIR/<case> --threads T`, run as child
+--set run.seed=S --force --out DIR/<case>` then `cylpack analyze DIR/<case> --threads T`, run as child
 processes of this binary (their output goes to DIR/<case>/sweep_child.log). Case directories are
 ar<L/D> for replica 0 and ar<L/D>_r<k> for replica k; replica 0 takes the base seed, replica k a
 hash of it.
@@ -365,8 +365,11 @@ class Sweep {
                 args.push_back("pour");
                 if (plan_.base) args.push_back(fs::absolute(*plan_.base).string());
                 for (const auto& o : r.plan->overrides) args.insert(args.end(), {"--set", o});
-                args.insert(args.end(), {"--threads", std::to_string(split_.threads), "--out",
-                                         r.directory.string()});
+                // A fresh case holds nothing to keep (inspect_case), but it may hold what a pour
+                // killed before its first checkpoint left, or a summary.json that does not
+                // parse: --force clears cylpack's files of it, which pour refuses to overwrite.
+                args.insert(args.end(), {"--threads", std::to_string(split_.threads), "--force",
+                                         "--out", r.directory.string()});
                 if (!case_reports_) args.push_back("--no-report");
             }
             const pid_t pid = spawn(args, r.directory / "sweep_child.log", split_.threads);
