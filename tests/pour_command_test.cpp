@@ -1,7 +1,11 @@
 // End-to-end test of `cylpack pour`: a tiny run writes every file of the run directory with the
 // contracted headers, and bad input is refused with a clear message.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -9,8 +13,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "support/command.hpp"
 #include "support/vtk_xml_reader.hpp"
 
 namespace {
@@ -189,8 +195,34 @@ TEST(PourCommand, ContactFramesAndTheSurfaceMeshAreWritten) {
 TEST(PourCommand, UnstableTimeStepIsRefused) {
     const auto directory = fresh_directory("unstable");
     const auto log = directory.string() + ".out";
-    EXPECT_EQ(run("--set run.time_step=0.01 --out " + directory.string(), log), 1);
+    // A step refused from the config is an input error (DESIGN.md: exit status 2).
+    EXPECT_EQ(run("--set run.time_step=0.01 --out " + directory.string(), log), 2);
     EXPECT_NE(read_file(log).find("unstable"), std::string::npos) << read_file(log);
+}
+
+// An invalid config is an input error, refused before anything runs: exit status 2 (DESIGN.md,
+// "Exit codes of every command"), with the key in the message.
+TEST(PourCommand, InvalidConfigExitsWithTwo) {
+    const auto directory = fresh_directory("invalid");
+    const auto log = directory.string() + ".out";
+    EXPECT_EQ(run("--set particles.aspect_ratio=100 --out " + directory.string(), log), 2);
+    EXPECT_NE(read_file(log).find("particles.aspect_ratio"), std::string::npos) << read_file(log);
+    EXPECT_FALSE(std::filesystem::exists(directory / "log.txt"));
+}
+
+// A directory given as the case file is refused naming it (it read as an empty config, so the
+// defaults ran): exit status 2, and nothing is poured.
+TEST(PourCommand, DirectoryAsTheCaseFileIsRefused) {
+    const auto directory = fresh_directory("case_is_a_directory");
+    const auto case_directory = fresh_directory("a_directory");
+    std::filesystem::create_directories(case_directory);
+    const auto log = directory.string() + ".out";
+    EXPECT_EQ(run(case_directory.string() + " --out " + directory.string(), log), 2);
+    EXPECT_NE(read_file(log).find(case_directory.string() + ": is a directory, not a config file"),
+              std::string::npos)
+        << read_file(log);
+    EXPECT_FALSE(std::filesystem::exists(directory / "log.txt"));
+    std::filesystem::remove_all(case_directory);
 }
 
 TEST(PourCommand, ParticlesThatDoNotFitAreRefused) {
@@ -201,6 +233,181 @@ TEST(PourCommand, ParticlesThatDoNotFitAreRefused) {
                   log),
               1);
     EXPECT_NE(read_file(log).find("of 150 particles"), std::string::npos) << read_file(log);
+}
+
+// Two pours into one --out at once: the second is refused (exit 2, naming the directory) while
+// the first goes on, and leaves the first one's files alone. The independent truth is the first
+// pour itself: still running when the second has been refused (waitpid), and its config.toml
+// the one it wrote (run.max_time = 1000, which the second pour does not set). Killed with
+// SIGKILL, the first pour leaves no lock behind: a third pour into the directory then runs.
+TEST(PourCommand, SecondPourIntoTheSameDirectoryIsRefused) {
+    const auto directory = fresh_directory("locked");
+    const std::string small = "--set particles.count=30 --set box.width_x=0.05 "
+                              "--set box.width_y=0.05 --set box.height=0.1 --no-analysis "
+                              "--set output.vtk_frames=false --set output.surface_mesh=false "
+                              "--set run.checkpoint_interval=0 ";
+    // Runs until killed: no bed comes to rest below 1e-300 m g d_p, and 1000 s is hours of steps.
+    const pid_t first = cylpack::testing::start_in_background(
+        CYLPACK_BINARY,
+        {"pour", "--set", "particles.count=30", "--set", "box.width_x=0.05", "--set",
+         "box.width_y=0.05", "--set", "box.height=0.1", "--no-analysis", "--set",
+         "output.vtk_frames=false", "--set", "output.surface_mesh=false", "--set",
+         "run.checkpoint_interval=0", "--set", "run.max_time=1000", "--set",
+         "settling.kinetic_energy_threshold=1e-300", "--out", directory.string()},
+        directory.string() + ".first");
+    ASSERT_GT(first, 0);
+    // The first pour holds the lock before it writes config.toml.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!(std::filesystem::exists(directory / "config.toml")) &&
+           std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(std::filesystem::exists(directory / "config.toml"))
+        << read_file(directory.string() + ".first");
+
+    const auto log = directory.string() + ".second";
+    const int second = run(small + "--set run.max_steps=10 --out " + directory.string(), log);
+    int status = 0;
+    EXPECT_EQ(waitpid(first, &status, WNOHANG), 0) << "the first pour ended before the check";
+    EXPECT_EQ(second, 2) << read_file(log);
+    EXPECT_NE(read_file(log).find(directory.string() + " is in use by another cylpack pour"),
+              std::string::npos)
+        << read_file(log);
+    EXPECT_NE(read_file(directory / "config.toml").find("max_time = 1000"), std::string::npos);
+    EXPECT_EQ(read_file(directory / "config.toml").find("max_steps = 10\n"), std::string::npos);
+
+    kill(first, SIGKILL);
+    ASSERT_EQ(waitpid(first, &status, 0), first);
+    EXPECT_TRUE(WIFSIGNALED(status)) << status;
+    const auto third = directory.string() + ".third";
+    EXPECT_EQ(run(small + "--set run.max_steps=10 --out " + directory.string(), third), 0)
+        << read_file(third);
+    std::filesystem::remove_all(directory);
+}
+
+// Every file under directory, as paths relative to it, sorted.
+std::vector<std::string> listing(const std::filesystem::path& directory) {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(directory))
+        if (!entry.is_directory()) names.push_back(entry.path().lexically_relative(directory));
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// A finished run in --out is refused without --force (exit 2, naming summary.json), and with
+// --force replaced by a run whose directory holds exactly what the same pour writes into an empty
+// directory, plus the user's own files, which stay. The independent truth is that fresh pour's
+// listing and packing.csv: the earlier run wrote dozens of frames, the analysis and a report where the
+// new one writes 2 frames and no analysis, so any file of the old run left behind shows as extra.
+TEST(PourCommand, FinishedRunIsReplacedOnlyWithForceAndOnlyItsFilesGo) {
+    const auto directory = fresh_directory("force");
+    const auto reference = fresh_directory("force_reference");
+    const std::string small = "--set particles.count=30 --set box.width_x=0.05 "
+                              "--set box.width_y=0.05 --set box.height=0.1 --threads 1 ";
+    const std::string old_run = small + "--seed 3 --set run.max_steps=250 --no-report "
+                                        "--set output.frame_interval=0.0005 --out ";
+    const std::string new_run = small + "--seed 4 --set run.max_steps=150 --no-analysis --out ";
+    ASSERT_EQ(run(old_run + directory.string(), directory.string() + ".old"), 0)
+        << read_file(directory.string() + ".old");
+    ASSERT_TRUE(std::filesystem::exists(directory / "analysis.json"));
+    ASSERT_TRUE(std::filesystem::exists(directory / "frames" / "particles_000020.vtp"));
+    // The report's files as tools/report.py names them, and the user's own files.
+    std::filesystem::create_directories(directory / "report");
+    for (const char* name : {"index.html", "rdf.png", "rdf.svg", "bed_side.pov", "rdf.png.tmp"})
+        cylpack::testing::write_text(directory / "report" / name, "old report");
+    cylpack::testing::write_text(directory / "notes.txt", "mine");
+    cylpack::testing::write_text(directory / "report" / "notes.txt", "mine too");
+    cylpack::testing::write_text(directory / "packing.csv.tmp", "left by a crash");
+
+    const std::string summary_before = read_file(directory / "summary.json");
+    const auto refused = directory.string() + ".refused";
+    EXPECT_EQ(run(new_run + directory.string(), refused), 2) << read_file(refused);
+    EXPECT_NE(read_file(refused).find(directory.string() + " holds a finished run (" +
+                                      (directory / "summary.json").string() + "); give --force"),
+              std::string::npos)
+        << read_file(refused);
+    EXPECT_EQ(read_file(directory / "summary.json"), summary_before);
+
+    const auto forced = directory.string() + ".forced";
+    ASSERT_EQ(run(new_run + directory.string() + " --force", forced), 0) << read_file(forced);
+    ASSERT_EQ(run(new_run + reference.string(), reference.string() + ".out"), 0);
+    std::vector<std::string> expected = listing(reference);
+    for (const char* own : {"notes.txt", "report/notes.txt"}) expected.push_back(own);
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(listing(directory), expected);
+    EXPECT_EQ(read_file(directory / "packing.csv"), read_file(reference / "packing.csv"));
+    EXPECT_EQ(read_file(directory / "notes.txt"), "mine");
+    EXPECT_NE(read_file(directory / "log.txt").find("--force: removed"), std::string::npos);
+    EXPECT_EQ(read_file(directory / "log.txt").find("seed 3"), std::string::npos)
+        << "the old run's log is still there";
+
+    // An interrupted run (checkpoint.bin without summary.json) is refused too, pointing at
+    // --resume; --force and --resume do not go together (a usage error).
+    std::filesystem::remove(directory / "summary.json");
+    const auto interrupted = directory.string() + ".interrupted";
+    EXPECT_EQ(run(new_run + directory.string(), interrupted), 2);
+    EXPECT_NE(read_file(interrupted).find("holds an interrupted run"), std::string::npos)
+        << read_file(interrupted);
+    EXPECT_NE(read_file(interrupted).find("--resume " + directory.string()), std::string::npos);
+    EXPECT_EQ(run("--resume " + directory.string() + " --force", interrupted), 2);
+    std::filesystem::remove_all(directory);
+    std::filesystem::remove_all(reference);
+}
+
+// A run stopped on an error (a runaway: 60 m/s into a 0.5 m box) records in summary.json the
+// contacts of the state contacts.csv lists, so that the analysis's cross-check holds for it too.
+// The independent truth is contacts.csv's own rows.
+TEST(PourCommand, StoppedRunRecordsTheContactsItLists) {
+    const auto directory = fresh_directory("stopped_counts");
+    const auto log = directory.string() + ".out";
+    EXPECT_NE(run("--set particles.count=200 --set box.width_x=0.06 --set box.width_y=0.06 "
+                  "--set box.height=0.5 --set insertion.initial_speed=60 --threads 1 "
+                  "--no-analysis --out " + directory.string(),
+                  log),
+              0);
+    const auto summary = nlohmann::json::parse(read_file(directory / "summary.json"));
+    ASSERT_EQ(summary["settle_reason"], "error") << read_file(log);
+    std::size_t pairs = 0, walls = 0;
+    std::istringstream rows(read_file(directory / "contacts.csv"));
+    std::string line;
+    std::getline(rows, line);  // the header
+    while (std::getline(rows, line)) ++(line.find(",-1,wall,") != std::string::npos ? walls : pairs);
+    EXPECT_GT(pairs, 0u);
+    EXPECT_EQ(summary["pair_contacts"].get<std::size_t>(), pairs);
+    EXPECT_EQ(summary["wall_contacts"].get<std::size_t>(), walls);
+    std::filesystem::remove_all(directory);
+}
+
+// The message at a runaway names checkpoint.bin as the last good state only where there is one.
+// The independent truth is the file system: stopped at step 15 or so, before the first periodic
+// checkpoint (every 0.1 s), there is none; with a checkpoint every step there is.
+TEST(PourCommand, RunawayNamesCheckpointBinOnlyWhenItExists) {
+    const std::string runaway =
+        "--set particles.count=200 --set box.width_x=0.06 --set box.width_y=0.06 "
+        "--set box.height=0.5 --set insertion.initial_speed=60 --threads 1 --no-analysis ";
+    for (const bool every_step : {false, true}) {
+        const auto directory = fresh_directory(every_step ? "runaway_checkpoints" : "runaway");
+        const auto log = directory.string() + ".out";
+        EXPECT_NE(run(runaway + "--set run.checkpoint_interval=" +
+                          (every_step ? "1e-6" : "0.1") + " --out " + directory.string(),
+                      log),
+                  0);
+        const std::string text = read_file(log);
+        ASSERT_NE(text.find("run stopped: overlap"), std::string::npos) << text;
+        EXPECT_NE(text.find("state at the stop written to " +
+                            (directory / "checkpoint_at_error.bin").string()),
+                  std::string::npos)
+            << text;
+        const auto checkpoint = directory / "checkpoint.bin";
+        EXPECT_EQ(std::filesystem::exists(checkpoint), every_step);
+        EXPECT_EQ(text.find(checkpoint.string() + " keeps the last good state") !=
+                      std::string::npos,
+                  every_step)
+            << text;
+        if (!every_step) {
+            EXPECT_NE(text.find("no checkpoint was written before it"), std::string::npos) << text;
+        }
+        std::filesystem::remove_all(directory);
+    }
 }
 
 }  // namespace

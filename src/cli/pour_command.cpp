@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string_view>
@@ -19,6 +21,7 @@
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
+#include "io/directory_lock.hpp"
 #include "io/run_output.hpp"
 #include "io/source_revision.hpp"
 #include "io/vtk_writer.hpp"
@@ -35,6 +38,7 @@ struct PourOptions {
     std::string resume;  // run directory to continue from its checkpoint.bin
     bool no_report = false;
     bool no_analysis = false;
+    bool force = false;  // replace the run in --out: remove the files cylpack wrote there first
 };
 
 // Each line of text into the run log.
@@ -141,6 +145,20 @@ io::ParticleFrameView frame_view(const Simulation& s) {
     return view;
 }
 
+// Whether directory/summary.json is the complete summary of a run that ended at `step` (pour
+// writes it at the end, after the last checkpoint), and not of a run stopped on an error.
+bool summary_is_at_step(const std::filesystem::path& directory, std::int64_t step) {
+    std::ifstream in(directory / "summary.json", std::ios::binary);
+    if (!in) return false;
+    const nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (summary.is_discarded() || !summary.is_object()) return false;
+    const auto reason = summary.find("settle_reason");
+    const auto steps = summary.find("steps");
+    return reason != summary.end() && reason->is_string() && *reason != "error" &&
+           steps != summary.end() && steps->is_number_integer() &&
+           steps->get<std::int64_t>() == step;
+}
+
 // What --resume found in the run directory: the config to continue with and the state.
 struct Resumed {
     Config config;
@@ -204,10 +222,10 @@ int run_pour(const PourOptions& options) {
         if (!options.out.empty()) {
             std::cerr << "cylpack pour: --resume continues in its own directory; --out cannot be "
                          "given with it\n";
-            return 1;
+            return exit_input_error;
         }
         resumed = load_resume(options, overrides);
-        if (!resumed) return 1;
+        if (!resumed) return exit_input_error;
         config = resumed->config;
     } else {
         try {
@@ -217,7 +235,7 @@ int run_pour(const PourOptions& options) {
             config = load_config(file, overrides);
         } catch (const ConfigError& error) {
             std::cerr << "cylpack pour: " << error.what() << "\n";
-            return 1;
+            return exit_input_error;
         }
     }
 
@@ -231,6 +249,50 @@ int run_pour(const PourOptions& options) {
     if (error) {
         std::cerr << "cylpack pour: cannot create " << directory << ": " << error.message() << "\n";
         return 1;
+    }
+    // One run writes a run directory at a time (DESIGN.md): held to the end of this process.
+    std::optional<io::DirectoryLock> lock;
+    try {
+        lock = io::DirectoryLock::try_acquire(directory, io::run_lock_file_name);
+    } catch (const std::runtime_error& e) {
+        std::cerr << "cylpack pour: " << e.what() << "\n";
+        return exit_run_failed;
+    }
+    if (!lock) {
+        std::cerr << "cylpack pour: " << directory.string()
+                  << " is in use by another cylpack pour (it holds "
+                  << (directory / io::run_lock_file_name).string()
+                  << "); wait for that run to end, or give another --out\n";
+        return exit_input_error;
+    }
+    // A run already there is not overwritten without --force (DESIGN.md), which first removes
+    // the files cylpack wrote there, so that none of the old run's is left beside the new one.
+    std::size_t removed = 0;
+    if (!resumed) {
+        const io::RunDirectoryState state = io::run_directory_state(directory);
+        if (state != io::RunDirectoryState::empty && !options.force) {
+            if (state == io::RunDirectoryState::finished)
+                std::cerr << "cylpack pour: " << directory.string() << " holds a finished run ("
+                          << (directory / "summary.json").string()
+                          << "); give --force to replace it (the files cylpack wrote there are "
+                             "removed first), or another --out\n";
+            else
+                std::cerr << "cylpack pour: " << directory.string()
+                          << " holds an interrupted run ("
+                          << (directory / io::checkpoint_file_name).string()
+                          << ", no summary.json); continue it with `cylpack pour --resume "
+                          << directory.string()
+                          << "`, give --force to replace it, or another --out\n";
+            return exit_input_error;
+        }
+        if (options.force) {
+            try {
+                removed = io::remove_run_files(directory);
+            } catch (const std::runtime_error& e) {
+                std::cerr << "cylpack pour: --force: " << e.what() << "\n";
+                return exit_run_failed;
+            }
+        }
     }
     // On resume the directory's own config keeps its output.directory, so that config.toml
     // still matches the checkpoint's copy byte for byte.
@@ -246,6 +308,9 @@ int run_pour(const PourOptions& options) {
                         config.box.height, static_cast<long long>(config.run.seed),
                         directory.string().c_str()));
         log.line(format("cylpack %s, source revision %s", CYLPACK_VERSION, source_revision()));
+        if (options.force)
+            log.line(format("--force: removed %zu files of the earlier run in %s", removed,
+                            directory.string().c_str()));
 
         io::RunDescription description;
         description.restitution = restitution_coefficient(config.material.normal_damping);
@@ -260,14 +325,15 @@ int run_pour(const PourOptions& options) {
         try {
             description.time_step = choose_time_step(config);
         } catch (const SetupError& e) {
-            log.line(std::string("cylpack pour: ") + e.what());
-            return 1;
+            const std::string file =
+                resumed ? (directory / "config.toml").string() : options.case_file;
+            log.line("cylpack pour: " + config_origin("run.time_step", file, overrides) + ": " +
+                     e.what());
+            return exit_input_error;
         }
         log.line(std::string("time step: ") + description.time_step.reason);
         if (description.time_step.warning)
             log.line("warning: the time step is above the recommended one; results may be inaccurate");
-
-        io::write_file_atomic(directory / "config.toml", to_toml(config));
 
         Simulation simulation(simulation_settings(config, description.time_step));
         description.threads = simulation.thread_count();
@@ -279,14 +345,30 @@ int run_pour(const PourOptions& options) {
             } catch (const std::invalid_argument& e) {
                 log.line("cylpack pour: --resume: " + resumed->checkpoint_path.string() + ": " +
                          e.what());
-                return 1;
+                return exit_input_error;
+            }
+            // The checkpoint at the end of a finished run: nothing to continue, and its
+            // summary.json, which the run's own sessions wrote, stays as it is.
+            if (const std::optional<StopReason> stop = simulation.stop_before_step();
+                stop && summary_is_at_step(directory, simulation.step_count())) {
+                log.line(format(
+                    "cylpack pour: --resume: the run in %s is finished at step %lld (t = %.6g s; "
+                    "%s); its summary.json and files are left as they are%s",
+                    directory.string().c_str(), static_cast<long long>(simulation.step_count()),
+                    simulation.time(), stop_reason_name(*stop),
+                    *stop == StopReason::settled
+                        ? ""
+                        : " (--set run.max_time or run.max_steps beyond it to run on)"));
+                return 0;
             }
             description.resumed_at_step = simulation.step_count();
             description.earlier_wall_time = resumed->checkpoint.wall_time;
             log.line(format("resumed from %s at step %lld (t = %.6g s)",
                             resumed->checkpoint_path.string().c_str(),
                             static_cast<long long>(simulation.step_count()), simulation.time()));
-        } else {
+        }
+        io::write_file_atomic(directory / "config.toml", to_toml(config));
+        if (!resumed) {
             try {
                 simulation.insert_particles(config);
             } catch (const SetupError& e) {
@@ -398,12 +480,23 @@ int run_pour(const PourOptions& options) {
             summary.particle_count = simulation.size();
             summary.max_overlap = simulation.max_overlap();
             summary.kinetic_energy = simulation.kinetic_energy();
+            // The contacts of the state at the stop, which contacts.csv lists.
+            summary.pair_contacts = simulation.progress().pair_contacts;
+            summary.wall_contacts = simulation.progress().wall_contacts;
             log.line(std::string("cylpack pour: run stopped: ") + e.what());
             status = 3;
             const std::filesystem::path at_error = directory / "checkpoint_at_error.bin";
             write_checkpoint(simulation, at_error);
-            log.line("state at the stop written to " + at_error.string() + "; " +
-                     checkpoint_path.string() + " keeps the last good state");
+            // checkpoint.bin is there only once a periodic checkpoint has been written.
+            std::error_code exists_error;
+            if (std::filesystem::exists(checkpoint_path, exists_error))
+                log.line("state at the stop written to " + at_error.string() + "; " +
+                         checkpoint_path.string() + " keeps the last good state");
+            else
+                log.line(format("state at the stop written to %s; no checkpoint was written "
+                                "before it (run.checkpoint_interval = %.6g s), so none holds an "
+                                "earlier state",
+                                at_error.string().c_str(), config.run.checkpoint_interval));
         }
         if (status == 0 && checkpoint_every > 0) write_checkpoint(simulation, checkpoint_path);
         if (series && status == 0 && simulation.step_count() % frame_every != 0) write_frame(simulation);
@@ -450,12 +543,19 @@ void add_pour_command(CLI::App& app, int& exit_code) {
         ->type_name("DIR");
     command->add_option("--threads", options->threads, "Worker threads, 0 = all (run.threads)");
     command->add_option("--seed", options->seed, "Random seed of the insertion (run.seed)");
+    auto* force = command->add_flag(
+        "--force", options->force,
+        "Replace a run already in the --out directory (refused without it): first remove the files "
+        "cylpack wrote there (config.toml, packing.csv, contacts.csv, summary.json, log.txt, "
+        "checkpoints, VTK files and frames/, the analysis files, report/'s pictures and pages), and "
+        "nothing else");
     command
         ->add_option("--resume", options->resume,
                      "Continue the run in DIR from DIR/checkpoint.bin with DIR/config.toml to the "
                      "same bits as an uninterrupted run; --set may change only run.max_time, "
                      "run.max_steps, run.threads and run.checkpoint_interval")
-        ->type_name("DIR");
+        ->type_name("DIR")
+        ->excludes(force);
     command->add_flag("--no-report", options->no_report,
                       "Do not make the report at the end (output.report); the analysis still "
                       "runs when output.analysis is on");

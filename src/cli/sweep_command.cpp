@@ -5,7 +5,6 @@
 #include <sched.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -32,6 +31,7 @@
 
 #include "cli/commands.hpp"
 #include "io/config.hpp"
+#include "io/directory_lock.hpp"
 #include "io/run_output.hpp"
 #include "sweep/sweep_plan.hpp"
 #include "sweep/sweep_results.hpp"
@@ -47,7 +47,7 @@ using sweep::CaseState;
 
 constexpr const char* help_footer = R"(
 Every case is `cylpack pour [BASE] --set <SWEEP [set]> --set <--set> --set particles.aspect_ratio=X
---set run.seed=S --out DIR/<case>` then `cylpack analyze DIR/<case> --threads T`, run as child
+--set run.seed=S --force --out DIR/<case>` then `cylpack analyze DIR/<case> --threads T`, run as child
 processes of this binary (their output goes to DIR/<case>/sweep_child.log). Case directories are
 ar<L/D> for replica 0 and ar<L/D>_r<k> for replica k; replica 0 takes the base seed, replica k a
 hash of it.
@@ -59,9 +59,11 @@ changes the packing) stops the sweep before anything runs. A run that stopped on
 reported as failed and not rerun (delete its directory to try again).
 
 Outputs in DIR: sweep.json (plan and state of every case, updated as cases finish), sweep.csv (one
-row per L/D: every scalar of analysis.json and summary.json ("pour.*") as .mean, .std (sample,
-n-1) and .n over the replicas), sweep_cases.csv (one row per case), report/ (figures per paper
-figure and index.html, by tools/sweep_report.py; needs python3-matplotlib).
+row per L/D: the done cases, settled ones and failed ones, then every scalar of analysis.json and
+summary.json ("pour.*") as .mean, .std (sample, n-1) and .n over the done replicas),
+sweep_cases.csv (one row per case, a failed one with its state and failure and no numbers),
+report/ (figures per paper figure and index.html, by tools/sweep_report.py; needs
+python3-matplotlib).
 
 Sweep file (all optional):
   [sweep]
@@ -76,7 +78,8 @@ Sweep file (all optional):
   [set]
   particles.count = 2000      # any config key, as --set takes it
 Command-line options override the file; --set adds to its [set].
-Exit status: 0 all cases done, 1 bad sweep, 3 a case failed, 130 interrupted.
+Exit status: 0 all cases done, 1 the tables could not be written, 2 a bad sweep file, option or
+sweep directory, 3 a case failed, 130 interrupted.
 )";
 
 struct SweepOptions {
@@ -362,8 +365,11 @@ class Sweep {
                 args.push_back("pour");
                 if (plan_.base) args.push_back(fs::absolute(*plan_.base).string());
                 for (const auto& o : r.plan->overrides) args.insert(args.end(), {"--set", o});
-                args.insert(args.end(), {"--threads", std::to_string(split_.threads), "--out",
-                                         r.directory.string()});
+                // A fresh case holds nothing to keep (inspect_case), but it may hold what a pour
+                // killed before its first checkpoint left, or a summary.json that does not
+                // parse: --force clears cylpack's files of it, which pour refuses to overwrite.
+                args.insert(args.end(), {"--threads", std::to_string(split_.threads), "--force",
+                                         "--out", r.directory.string()});
                 if (!case_reports_) args.push_back("--no-report");
             }
             const pid_t pid = spawn(args, r.directory / "sweep_child.log", split_.threads);
@@ -561,11 +567,11 @@ int run_sweep(const SweepOptions& options) {
                                      settings.base->string() + " does not exist"});
     } catch (const sweep::SweepError& error) {
         std::cerr << "cylpack sweep: " << error.what() << '\n';
-        return 1;
+        return exit_input_error;
     }
     if ((jobs && *jobs < 1) || (threads && *threads < 1)) {
         std::cerr << "cylpack sweep: --jobs and --threads must be at least 1\n";
-        return 1;
+        return exit_input_error;
     }
 
     sweep::SweepPlan plan;
@@ -573,7 +579,7 @@ int run_sweep(const SweepOptions& options) {
         plan = sweep::plan_sweep(settings);
     } catch (const sweep::SweepError& error) {
         std::cerr << "cylpack sweep: " << error.what() << '\n';
-        return 1;
+        return exit_input_error;
     }
     if (out.empty())
         out = options.sweep_file.empty()
@@ -596,7 +602,7 @@ int run_sweep(const SweepOptions& options) {
         std::cerr << "cylpack sweep: cannot resume in " << directory << ":\n";
         for (const auto& m : mismatches) std::cerr << "  " << m << '\n';
         std::cerr << "  (use another --out, or delete those case directories)\n";
-        return 1;
+        return exit_input_error;
     }
     int to_run = 0;
     for (const auto& r : runner.cases())
@@ -623,7 +629,7 @@ int run_sweep(const SweepOptions& options) {
         extras_left_out = runner.adopt_extra_replicas(settings);
     } catch (const sweep::SweepError& error) {
         std::cerr << "cylpack sweep: " << error.what() << '\n';
-        return 1;
+        return exit_input_error;
     }
     if (!runner.extras().empty()) {
         std::string names;
@@ -655,10 +661,17 @@ int run_sweep(const SweepOptions& options) {
                   << '\n';
         return 1;
     }
-    const int lock = open((directory / "sweep.lock").c_str(), O_RDWR | O_CREAT, 0644);
-    if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0) {
-        std::cerr << "cylpack sweep: another sweep is running in " << directory << '\n';
+    std::optional<io::DirectoryLock> lock;
+    try {
+        lock = io::DirectoryLock::try_acquire(directory, io::sweep_lock_file_name);
+    } catch (const std::runtime_error& e) {
+        std::cerr << "cylpack sweep: " << e.what() << '\n';
         return 1;
+    }
+    if (!lock) {
+        std::cerr << "cylpack sweep: another sweep is running in " << directory.string()
+                  << " (it holds " << (directory / io::sweep_lock_file_name).string() << ")\n";
+        return exit_input_error;
     }
 
     struct sigaction action {};
@@ -676,12 +689,20 @@ int run_sweep(const SweepOptions& options) {
         return 130;
     }
 
-    // Aggregation over the done cases.
+    // Aggregation over the done cases; the failed ones are listed with their failure.
     std::vector<sweep::CaseScalars> scalars;
-    for (const CaseRun* r : runner.all_cases())
-        if (r->inspection.state == CaseState::done)
+    bool any_done = false;
+    for (const CaseRun* r : runner.all_cases()) {
+        if (r->inspection.state == CaseState::done) {
             scalars.push_back(sweep::read_case_scalars(r->directory, r->plan->aspect_ratio,
                                                        r->plan->replica, r->plan->seed));
+            any_done = true;
+        } else if (r->inspection.state == CaseState::failed) {
+            scalars.push_back(sweep::failed_case_scalars(
+                r->directory, r->plan->aspect_ratio, r->plan->replica, r->plan->seed,
+                r->failure.empty() ? r->inspection.detail : r->failure));
+        }
+    }
     try {
         io::write_file_atomic(directory / "sweep.csv", sweep::sweep_csv(scalars));
         io::write_file_atomic(directory / "sweep_cases.csv", sweep::sweep_cases_csv(scalars));
@@ -695,7 +716,7 @@ int run_sweep(const SweepOptions& options) {
               << "; wrote " << (directory / "sweep.csv").string() << " and "
               << (directory / "sweep_cases.csv").string() << std::endl;
 
-    if (report && !scalars.empty()) {
+    if (report && any_done) {
         const auto script = report_script(executable);
         if (!script) {
             std::cout << "sweep: report skipped: tools/sweep_report.py not found (set "
