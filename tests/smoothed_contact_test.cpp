@@ -48,6 +48,18 @@ double sampled_support(const Cylinder& c, Vec3 a, Vec3 n, double face_angle, dou
     return best;
 }
 
+// The angle's sine, cosine and 1 - cosine, from their series below 0.5 rad, against libm's
+// std::sin and std::cos (within 4 ulp), across the angles a contact uses and beyond.
+TEST(SmoothedCylinder, SmoothingAngleMatchesLibm) {
+    for (double angle = 1e-9; angle < 0.7; angle *= 1.01) {
+        const SmoothingAngle a = smoothing_angle(angle);
+        const double half = std::sin(0.5 * angle);
+        EXPECT_NEAR(a.sine, std::sin(angle), 8.9e-16 * std::sin(angle)) << angle;
+        EXPECT_NEAR(a.cosine, std::cos(angle), 4.5e-16) << angle;
+        EXPECT_NEAR(a.one_minus_cosine, 2.0 * half * half, 8.9e-16 * 2.0 * half * half) << angle;
+    }
+}
+
 TEST(SmoothedCylinder, SupportMatchesTheSampledSurfaceAndTheCylinderOutsideTheCones) {
     std::mt19937_64 rng(3);
     std::normal_distribution<double> g(0.0, 1.0);

@@ -24,9 +24,25 @@ struct SmoothingAngle {
     double one_minus_cosine = 0.0;
 };
 
+// The angles stay below 0.5 rad (contact/smoothed_contact.hpp caps them there): from the Taylor
+// series of sin(angle / 2), whose first omitted term is below 1e-17 of it at 0.25, and
+// sin = 2 sin(a/2) cos(a/2), 1 - cos = 2 sin^2(a/2); three libm calls elsewhere.
 CYLPACK_HD SmoothingAngle smoothing_angle(double angle) {
-    const double half_sine = std::sin(0.5 * angle);
-    return {angle, std::sin(angle), std::cos(angle), 2.0 * half_sine * half_sine};
+    double half_sine, half_cosine;
+    if (std::fabs(angle) <= 0.5) {
+        const double x = 0.5 * angle, x2 = x * x;
+        half_sine =
+            x * (1.0 + x2 * (-1.0 / 6.0 +
+                             x2 * (1.0 / 120.0 +
+                                   x2 * (-1.0 / 5040.0 +
+                                         x2 * (1.0 / 362880.0 + x2 * (-1.0 / 39916800.0))))));
+        half_cosine = std::sqrt(1.0 - half_sine * half_sine);
+    } else {
+        half_sine = std::sin(0.5 * angle);
+        half_cosine = std::cos(0.5 * angle);
+    }
+    const double one_minus_cosine = 2.0 * half_sine * half_sine;
+    return {angle, 2.0 * half_sine * half_cosine, 1.0 - one_minus_cosine, one_minus_cosine};
 }
 
 // The angles of one body: of its faces' domes and of its band's barrel.
