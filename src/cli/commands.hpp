@@ -41,6 +41,7 @@ int make_report(const std::filesystem::path& run, const ReportSettings& settings
                 std::ostream& err);
 
 void add_sweep_command(CLI::App& app, int& exit_code);
+void add_export_command(CLI::App& app, int& exit_code);
 
 // `--threads N` on a command whose parallel work runs on OpenMP's default team (analyze, report):
 // a positive N sets that team as the command line is parsed; 0 keeps OpenMP's default

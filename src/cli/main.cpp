@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     cylpack::cli::add_analyze_command(app, exit_code);
     cylpack::cli::add_report_command(app, exit_code);
     cylpack::cli::add_sweep_command(app, exit_code);
+    cylpack::cli::add_export_command(app, exit_code);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& error) {
