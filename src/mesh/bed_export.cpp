@@ -93,10 +93,9 @@ BedExportSummary export_bed(const std::filesystem::path& run, const BedExportSet
                   summary.shell_count, mesh.segments, mesh.shrink);
     const std::string name = run_name(run);
     if (settings.stl) {
-        write(
-            *settings.stl,
-            binary_stl(mesh, "cylpack " CYLPACK_VERSION " bed of run " + name + ": " + description),
-            summary);
+        write(*settings.stl,
+              binary_stl(mesh, "cylpack " CYLPACK_VERSION ", run " + name + ": " + description),
+              summary);
     }
     if (settings.obj) {
         write(*settings.obj,
