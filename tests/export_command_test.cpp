@@ -72,6 +72,7 @@ TEST_F(ExportCommand, WritesStlAndObjAndSaysWhat) {
               std::string::npos)
         << r.out;
     EXPECT_NE(r.out.find("26 segments"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("contacts not checked: "), std::string::npos) << r.out;
     const std::string stl = read_text(dir_ / "bed.stl");
     ASSERT_GE(stl.size(), 84u);
     std::uint32_t count = 0;

@@ -634,6 +634,50 @@ TEST(BedExport, BinaryStlReadsBackAsClosedOutwardShells) {
     fs::remove_all(dir);
 }
 
+// contacts.csv's pairs checked after the shrink: a stacked pair whose faces overlap by 10 um and
+// a wall row (skipped). Truth: the geometry by hand, as in ShrinkSeparatesTouchingShells: at
+// F = 0.9995 each face moves in by 2.5 um and 5 um of the overlap is left; at F = 0.99 a gap of
+// 90 um opens.
+TEST(BedExport, ContactsLeftAfterTheShrinkAreCounted) {
+    const fs::path dir = scratch_directory("contacts");
+    const fs::path run = dir / "stack";
+    fs::create_directories(run);
+    Config config;
+    config.box.width_x = width;
+    config.box.width_y = width;
+    config.particles.count = 2;
+    cylpack::testing::write_text(run / "config.toml", to_toml(config));
+    // The upper one at x = W + 0.02: the check takes the minimum image.
+    cylpack::testing::write_text(run / "packing.csv",
+                                 "id,x,y,z,qw,qx,qy,qz,R,L,vx,vy,vz,wx,wy,wz\n"
+                                 "0,0.02,0.02,0.005,1,0,0,0,0.005,0.01,0,0,0,0,0,0\n"
+                                 "1,0.06,0.02,0.01499,1,0,0,0,0.005,0.01,0,0,0,0,0,0\n");
+    mesh::BedExportSettings settings;
+    settings.stl = dir / "bed.stl";
+    mesh::BedExportSummary summary = mesh::export_bed(run, settings);
+    EXPECT_FALSE(summary.contacts_checked);
+    EXPECT_NE(summary.contacts_note.find("contacts.csv: file not found"), std::string::npos)
+        << summary.contacts_note;
+    cylpack::testing::write_text(
+        run / "contacts.csv",
+        "i,j,partner,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz,wall\n"
+        "0,1,particle,face-face,1e-05,0,0,1,0.02,0.02,0.01,1,0,0,0,\n"
+        "0,-1,wall,face-plane,0,0,0,-1,0.02,0.02,0,1,0,0,0,floor\n");
+    const auto check = [&](double shrink, std::size_t overlapping, double deepest) {
+        SCOPED_TRACE(shrink);
+        settings.mesh.shrink = shrink;
+        summary = mesh::export_bed(run, settings);
+        EXPECT_TRUE(summary.contacts_checked);
+        EXPECT_EQ(summary.pair_contacts, 1u);
+        EXPECT_EQ(summary.still_overlapping, overlapping);
+        EXPECT_NEAR(summary.deepest_remaining_overlap, deepest, 1e-9);
+    };
+    check(1.0, 1, 1e-5);
+    check(0.9995, 1, 1e-5 - 0.0005 * length);
+    check(0.99, 0, 0.0);
+    fs::remove_all(dir);
+}
+
 // Truth: OBJ's own structure: one `o` per shell, 1-based face indices into the vertices so far;
 // each object closed and outward by the index-based edge count.
 TEST(BedExport, ObjHasOneClosedObjectPerShell) {

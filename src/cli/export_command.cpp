@@ -24,7 +24,9 @@ K = 26 is the fewest within 1 %: 0.970 % short). A particle cut by the periodic 
 is clipped there and capped, and so are its periodic images that enter the box; a particle below
 the floor z = 0 is clipped at it. The union of the shells is the bed inside the box; shells of
 touching or overlapping particles touch or overlap (no union is made): --shrink F (e.g. 0.99)
-scales each particle about its centre by F so that they no longer touch.
+scales each particle about its centre by F so that they no longer touch; where RUN/contacts.csv
+is there, the command says how many of its particle pairs still overlap when shrunk (exact
+cylinders, whose inscribed shells lie inside them).
 Files are written atomically (a temporary file and a rename). Exit status: 0 written, 1 a file
 could not be written, 2 a usage or input error (no such run, a missing or bad config.toml or
 packing.csv, a value out of range).
@@ -70,6 +72,21 @@ int run_export(const ExportArguments& arguments) {
               << "  volume " << summary.mesh_volume << " m^3 against " << summary.cylinder_volume
               << " m^3 of the cylinders (" << 100.0 * difference
               << " %; the floor's cut counts in it)\n";
+    if (summary.contacts_checked) {
+        std::cout << "  " << summary.still_overlapping << " of " << summary.pair_contacts
+                  << " particle contacts of contacts.csv still overlap";
+        if (summary.still_overlapping > 0) {
+            std::cout << " (deepest " << summary.deepest_remaining_overlap
+                      << " m): their shells may touch";
+            if (summary.shrink == 1.0)
+                std::cout << "; --shrink F opens gaps";
+            else
+                std::cout << "; a smaller --shrink opens them";
+        }
+        std::cout << '\n';
+    } else {
+        std::cout << "  contacts not checked: " << summary.contacts_note << '\n';
+    }
     for (const auto& path : summary.written) std::cout << "  wrote " << path.string() << '\n';
     return 0;
 }

@@ -1,8 +1,10 @@
 // Reading a run, meshing its bed and writing the files (bed_export.hpp).
 #include "mesh/bed_export.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
+#include "contact/cylinder_cylinder.hpp"
 #include "io/config.hpp"
 #include "io/run_output.hpp"
 #include "io/run_reader.hpp"
@@ -59,6 +61,34 @@ void write(const std::filesystem::path& path, const std::string& contents,
     summary.written.push_back(path);
 }
 
+// The pairs of contacts.csv whose cylinders, shrunk by F about their centres, still overlap.
+void check_contacts(const std::filesystem::path& run, const io::RunPacking& packing,
+                    const PeriodicBox& box, double shrink, BedExportSummary& summary) {
+    std::vector<analysis::ContactRecord> contacts;
+    try {
+        contacts = io::read_contacts_csv(run / "contacts.csv", packing.poses.size());
+    } catch (const io::RunReadError& e) {
+        summary.contacts_note = e.problems().empty() ? e.what() : e.problems().front();
+        return;
+    }
+    summary.contacts_checked = true;
+    const auto shrunk = [&](int id) {
+        const Cylinder& c = packing.shapes[static_cast<std::size_t>(id)];
+        return Cylinder{shrink * c.radius, shrink * c.length};
+    };
+    for (const auto& c : contacts) {
+        if (c.j == analysis::wall_id) continue;
+        ++summary.pair_contacts;
+        const Pose& pose_i = packing.poses[static_cast<std::size_t>(c.i)];
+        Pose pose_j = packing.poses[static_cast<std::size_t>(c.j)];
+        pose_j.position = pose_i.position + box.minimum_image(pose_j.position - pose_i.position);
+        const ContactGeometry g = collide(shrunk(c.i), pose_i, shrunk(c.j), pose_j);
+        if (!g.touching) continue;
+        ++summary.still_overlapping;
+        summary.deepest_remaining_overlap = std::max(summary.deepest_remaining_overlap, g.overlap);
+    }
+}
+
 }  // namespace
 
 BedExportSummary export_bed(const std::filesystem::path& run, const BedExportSettings& settings) {
@@ -87,10 +117,11 @@ BedExportSummary export_bed(const std::filesystem::path& run, const BedExportSet
         if (s.clipped) clipped[static_cast<std::size_t>(s.particle_id)] = true;
     for (const bool c : clipped) summary.clipped_particle_count += c ? 1 : 0;
 
+    check_contacts(run, packing, box, mesh.shrink, summary);
+
     char description[200];
-    std::snprintf(description, sizeof description,
-                  "%zu particles, %zu shells, %d segments, shrink %g", summary.particle_count,
-                  summary.shell_count, mesh.segments, mesh.shrink);
+    std::snprintf(description, sizeof description, "%zu particles, %zu shells, K=%d, shrink %g",
+                  summary.particle_count, summary.shell_count, mesh.segments, mesh.shrink);
     const std::string name = run_name(run);
     if (settings.stl) {
         write(*settings.stl,
