@@ -23,7 +23,7 @@ lies inside the cylinder and its volume is (K / 2 pi) sin(2 pi / K) of the cylin
 K = 26 is the fewest within 1 %: 0.970 % short). A particle cut by the periodic box's x or y faces
 is clipped there and capped, and so are its periodic images that enter the box; a particle below
 the floor z = 0 is clipped at it. The union of the shells is the bed inside the box; shells of
-touching or overlapping particles touch or overlap (no union is made): --shrink F (e.g. 0.99)
+touching or overlapping particles touch or overlap (no union is made): --shrink F (e.g. 0.985)
 scales each particle about its centre by F so that they no longer touch; where RUN/contacts.csv
 is there, the command says how many of its particle pairs still overlap when shrunk (exact
 cylinders, whose inscribed shells lie inside them).
