@@ -92,6 +92,24 @@ class Plotter:
                            "png": name + ".png", "svg": name + ".svg"})
 
 
+def rdf_markers(ld, span):
+    """(r / min(D, L), label) of the RDF's reference distances min(D, L), (D+L)/2 and max(D, L)
+    inside span, those at the same distance merged into one label ("min(D, L) = (D+L)/2 =
+    max(D, L)" at L/D = 1). The caller puts each label on its own line, so that labels of
+    distances close to each other (L/D near 1) do not overlap either."""
+    ratio = max(ld, 1 / ld)
+    markers = []
+    for peak, label in ((1.0, "min(D, L)"), (0.5 * (1 + ratio), "(D+L)/2"),
+                        (ratio, "max(D, L)")):
+        if not span[0] <= peak <= span[1]:
+            continue
+        if markers and abs(markers[-1][0] - peak) <= 1e-9 * peak:
+            markers[-1] = (markers[-1][0], markers[-1][1] + " = " + label)
+        else:
+            markers.append((peak, label))
+    return markers
+
+
 def make_plots(run, out, analysis, config, plt):
     p = Plotter(out, plt)
     d_p = config["d_p"]
@@ -122,11 +140,13 @@ def make_plots(run, out, analysis, config, plt):
         fig, ax = p.figure()
         ax.plot(c["r_over_min_dl"], c["g"], "-", lw=1.0, color="C0")
         ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
-        for peak, label in ((1.0, "min(D,L)"), (0.5 * (1 + max(ld, 1 / ld)), "(D+L)/2"),
-                            (max(ld, 1 / ld), "max(D,L)")):
-            if c["r_over_min_dl"] and min(c["r_over_min_dl"]) <= peak <= max(c["r_over_min_dl"]):
+        if c["r_over_min_dl"]:
+            span = (min(c["r_over_min_dl"]), max(c["r_over_min_dl"]))
+            top = ax.get_ylim()[1]
+            for k, (peak, label) in enumerate(rdf_markers(ld, span)):
                 ax.axvline(peak, color="C3", lw=0.6, ls="--")
-                ax.text(peak, ax.get_ylim()[1] * 0.95, " " + label, fontsize=7, color="C3")
+                ax.text(peak, top * (0.95 - 0.06 * k), " " + label, fontsize=7, color="C3",
+                        va="top")
         ax.set_xlabel("r / min(D, L) (min(D, L) = %.4g m)" % analysis["rdf"]["length_unit_m"])
         ax.set_ylabel("g(r) (–)")
         p.save(fig, name, title, "g(r) of particle centres, %s; normalised so that g → 1 far "
