@@ -111,6 +111,7 @@ def rdf_markers(ld, span):
 
 
 def make_plots(run, out, analysis, config, plt):
+    from matplotlib.ticker import MaxNLocator
     p = Plotter(out, plt)
     d_p = config["d_p"]
     weight = config["weight"]
@@ -199,12 +200,18 @@ def make_plots(run, out, analysis, config, plt):
     fig, ax = p.figure()
     levels = [s["delta_cr_over_R"] for s in analysis["stacks"]]
     if c.get("size"):
+        width = 0.8 / max(1, len(levels))
         for k, level in enumerate(levels):
+            offset = (k - 0.5 * (len(levels) - 1)) * width
             sizes = [s for s, d in zip(c["size"], c["delta_cr_over_r"]) if d == level]
             counts = [n for n, d in zip(c["count"], c["delta_cr_over_r"]) if d == level]
-            ax.bar([s + (k - 1) * 0.27 for s in sizes], counts, width=0.27,
+            ax.bar([s + offset for s in sizes], counts, width=width,
                    label="δ_cr = %g R" % level)
         ax.legend(fontsize=8)
+        # Sizes and counts are whole numbers: integer ticks only, each size's group of bars
+        # centred on it.
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     else:
         ax.text(0.5, 0.5, "no stacks at any δ_cr", ha="center", transform=ax.transAxes)
     ax.set_xlabel("stack size (particles)")
