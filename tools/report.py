@@ -230,9 +230,16 @@ def make_plots(run, out, analysis, config, plt):
         xs = [x for x, n in zip(c["f_over_mean_centre"], c["count"]) if n > 0]
         ys = [y for y, n in zip(c["probability_density"], c["count"]) if n > 0]
         ax.plot(xs, ys, "o-" if log else "s-", ms=3, lw=1, color="C0", label="contacts in slab")
-        grid = [0.02 * k for k in range(1, 300)]
-        ax.plot(grid, [math.exp(-x) for x in grid], color="0.6", lw=0.8, ls=":",
-                label="exp(−f/⟨f⟩)")
+        # The reference exp(-f/<f>) over the whole range of the data (log-spaced on the log
+        # axis), drawn above the data in a colour of its own.
+        low, high = (min(xs), max(xs)) if xs else (0.01, 6.0)
+        low, high = min(low, 0.01) if log else 0.0, max(high, 1.0)
+        if log:
+            grid = [low * (high / low) ** (k / 400) for k in range(401)]
+        else:
+            grid = [low + (high - low) * k / 400 for k in range(401)]
+        ax.plot(grid, [math.exp(-x) for x in grid], color="C3", lw=1.4, ls="--", zorder=5,
+                label="reference exp(−f/⟨f⟩)")
         ax.set_yscale("log")
         if log:
             ax.set_xscale("log")
