@@ -5,7 +5,8 @@
 
 Reads what `cylpack analyze RUN` wrote (analysis.json and the CSV curves) and RUN/config.toml,
 packing.csv and contacts.csv, and writes into RUN/report/ (or --out):
-  <measure>.png and .svg   one plot per measure, made with matplotlib (python3-matplotlib)
+  <measure>.png/.svg/.pdf one plot per measure, made with matplotlib (python3-matplotlib):
+                          PNG at 200 dpi, SVG with its text as text, PDF
   <picture>.pov and .png   POV-Ray scenes of the bed and their renders (povray)
   index.html               all of it with a table of key numbers; relative links only
 A missing matplotlib or povray is not an error: the script says what to install (on stderr,
@@ -31,6 +32,8 @@ try:
 except ImportError:  # pragma: no cover
     tomllib = None
 
+FORMATS = ("png", "svg", "pdf")  # every plot is saved in each
+PNG_DPI = 200
 GRAVITY = 9.81  # m/s^2, the engine's default (analysis/analyze_run.hpp standard_gravity)
 
 
@@ -72,7 +75,7 @@ def read_config(run):
 
 
 class Plotter:
-    """One figure per measure, saved as PNG and SVG with a caption line under the axes."""
+    """One figure per measure, saved as PNG, SVG and PDF with a caption line under the axes."""
 
     def __init__(self, out, plt):
         self.out, self.plt, self.plots = out, plt, []
@@ -85,11 +88,15 @@ class Plotter:
         fig.suptitle(title, fontsize=11)
         fig.text(0.5, 0.01, caption, ha="center", va="bottom", fontsize=7.5, wrap=True)
         fig.tight_layout(rect=(0, 0.07, 1, 1))
-        for ext in ("png", "svg"):
-            fig.savefig(os.path.join(self.out, name + "." + ext), dpi=110)
+        # PNG at 200 dpi for the page; SVG with its text kept as text (searchable, editable;
+        # svg.fonttype "none") and PDF for papers.
+        with self.plt.rc_context({"svg.fonttype": "none", "pdf.fonttype": 42}):
+            for ext in FORMATS:
+                fig.savefig(os.path.join(self.out, name + "." + ext), dpi=PNG_DPI)
         self.plt.close(fig)
-        self.plots.append({"name": name, "title": title, "caption": caption,
-                           "png": name + ".png", "svg": name + ".svg"})
+        plot = {"name": name, "title": title, "caption": caption}
+        plot.update({ext: name + "." + ext for ext in FORMATS})
+        self.plots.append(plot)
 
 
 def rdf_markers(ld, span):
@@ -387,8 +394,10 @@ margin: 0 6px; vertical-align: middle; } .legend .what { color: #555; }
     parts.append("<h2>Plots</h2>\n")
     for plot in plots:
         parts.append('<figure><a href="%s"><img src="%s" alt="%s"></a><figcaption>%s '
-                     '(<a href="%s">SVG</a>)</figcaption></figure>\n' % (
-                         plot["svg"], plot["png"], plot["name"], e(plot["caption"]), plot["svg"]))
+                     '(<a href="%s">PNG</a>, <a href="%s">SVG</a>, <a href="%s">PDF</a>)'
+                     '</figcaption></figure>\n' % (
+                         plot["png"], plot["png"], plot["name"], e(plot["caption"]), plot["png"],
+                         plot["svg"], plot["pdf"]))
     data = [n for n in ("analysis.json", "config.toml", "summary.json", "packing.csv",
                         "contacts.csv") if os.path.exists(os.path.join(run, n))]
     data += sorted(n for n in os.listdir(run) if n.endswith(".csv") and n not in data)

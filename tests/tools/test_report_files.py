@@ -3,14 +3,48 @@
 The unit tests call report.py's helpers directly; ReportFiles pours a small run with the built
 binary (CYLPACK_BINARY, as ctest sets it) and checks the files of its report.
 """
+import glob
+import hashlib
+import html.parser
+import json
 import os
 import pathlib
+import re
+import subprocess
 import sys
+import tempfile
 import unittest
+
+try:
+    import matplotlib  # noqa: F401  (report.py draws the plots checked here)
+except ImportError:
+    # The Debian python3 has python3-matplotlib; another python3 first on the PATH may not.
+    if (os.path.exists("/usr/bin/python3")
+            and os.path.realpath(sys.executable) != "/usr/bin/python3"):
+        os.execv("/usr/bin/python3", ["/usr/bin/python3", __file__, *sys.argv[1:]])
+    matplotlib = None
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
 import report  # noqa: E402
+
+BINARY = os.environ.get("CYLPACK_BINARY") or (
+    str(ROOT / "build" / "cylpack") if (ROOT / "build" / "cylpack").exists() else None)
+POUR = ["pour", "--set", "particles.count=60", "--set", "particles.aspect_ratio=0.4",
+        "--set", "run.seed=3", "--set", "box.width_x=0.035", "--set", "box.width_y=0.035",
+        "--set", "box.height=0.3", "--set", "run.max_time=0.5", "--threads", "1",
+        "--no-report"]
+
+
+class Links(html.parser.HTMLParser):
+    """Every href and src of a page."""
+
+    def __init__(self):
+        super().__init__()
+        self.links = []
+
+    def handle_starttag(self, tag, attrs):
+        self.links += [v for k, v in attrs if k in ("href", "src") and v]
 
 
 class RdfMarkers(unittest.TestCase):
@@ -27,6 +61,59 @@ class RdfMarkers(unittest.TestCase):
     def test_markers_outside_the_range_are_left_out(self):
         self.assertEqual(report.rdf_markers(4.0, (0.0, 3.0)), [(1.0, "min(D, L)"),
                                                               (2.5, "(D+L)/2")])
+
+
+@unittest.skipUnless(BINARY, "CYLPACK_BINARY not set and no build/cylpack (ctest sets it)")
+@unittest.skipIf(matplotlib is None, "matplotlib is not installed: no plots to check")
+class ReportFiles(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.run_dir = os.path.join(cls.tmp.name, "run")
+        pour = subprocess.run([BINARY, *POUR, "--out", cls.run_dir], capture_output=True,
+                              text=True)
+        if pour.returncode != 0:
+            raise AssertionError("pour failed: " + pour.stdout + pour.stderr)
+        report_run = subprocess.run([BINARY, "report", cls.run_dir], capture_output=True,
+                                    text=True)
+        if report_run.returncode != 0:
+            raise AssertionError("report failed: " + report_run.stdout + report_run.stderr)
+        cls.out = os.path.join(cls.run_dir, "report")
+        with open(os.path.join(cls.out, "index.html")) as f:
+            cls.page = f.read()
+        parser = Links()
+        parser.feed(cls.page)
+        cls.links = parser.links
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def plot_names(self):
+        return sorted(os.path.basename(p)[:-4] for p in glob.glob(os.path.join(self.out, "*.svg")))
+
+    def test_every_plot_in_three_formats_linked(self):
+        names = self.plot_names()
+        self.assertGreaterEqual(len(names), 10, names)
+        for name in names:
+            for ext in report.FORMATS:
+                path = os.path.join(self.out, name + "." + ext)
+                self.assertTrue(os.path.getsize(path) > 0, path)
+                self.assertIn(name + "." + ext, self.links)
+
+    def test_png_at_200_dpi(self):
+        # pHYs chunk of the PNG: pixels per metre, 200 dpi = 7874 px/m.
+        with open(os.path.join(self.out, "rdf.png"), "rb") as f:
+            data = f.read()
+        at = data.index(b"pHYs")
+        x = int.from_bytes(data[at + 4:at + 8], "big")
+        self.assertAlmostEqual(x * 0.0254, report.PNG_DPI, delta=0.5)
+
+    def test_svg_text_is_text(self):
+        for name in self.plot_names():
+            with open(os.path.join(self.out, name + ".svg")) as f:
+                svg = f.read()
+            self.assertIn("<text", svg, name)
 
 
 if __name__ == "__main__":
