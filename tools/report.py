@@ -16,6 +16,7 @@ read the run at all.
 
 import argparse
 import csv
+import hashlib
 import html
 import json
 import math
@@ -358,6 +359,49 @@ def legend_html(legend):
                         html.escape(legend["label"])))
 
 
+def provenance(run):
+    """What made the run: cylpack version and source revision (summary.json), the seed and the
+    config's SHA-256 (config.toml); None for what the run does not have."""
+    found = {"version": None, "revision": None, "seed": None, "config_sha256": None}
+    summary = os.path.join(run, "summary.json")
+    if os.path.exists(summary):
+        try:
+            with open(summary) as f:
+                data = json.load(f)
+            found["version"] = data.get("cylpack_version") or None
+            found["revision"] = data.get("source_revision") or None
+        except (OSError, ValueError):
+            pass
+    config = os.path.join(run, "config.toml")
+    if os.path.exists(config):
+        with open(config, "rb") as f:
+            raw = f.read()
+        found["config_sha256"] = hashlib.sha256(raw).hexdigest()
+        if tomllib is not None:
+            try:
+                seed = tomllib.loads(raw.decode("utf-8")).get("run", {}).get("seed")
+                found["seed"] = seed if isinstance(seed, int) else None
+            except (ValueError, UnicodeDecodeError):
+                pass
+    return found
+
+
+def provenance_html(run):
+    e = html.escape
+    p = provenance(run)
+    unknown = "unknown"
+    parts = ["<h2>Provenance</h2>\n",
+             "<p>Poured by cylpack %s, source revision <code>%s</code> (summary.json); "
+             "seed %s.</p>\n" % (e(p["version"] or unknown), e(p["revision"] or unknown),
+                                  unknown if p["seed"] is None else p["seed"])]
+    if p["config_sha256"]:
+        parts.append('<p>Config: <a href="../config.toml">config.toml</a>, SHA-256 '
+                     '<code>%s</code>.</p>\n' % p["config_sha256"])
+    else:
+        parts.append("<p>Config: no config.toml in the run.</p>\n")
+    return "".join(parts)
+
+
 def write_index(out, run, analysis, plots, pictures, notes, seconds):
     e = html.escape
     parts = ["""<!DOCTYPE html>
@@ -376,6 +420,7 @@ margin: 0 6px; vertical-align: middle; } .legend .what { color: #555; }
 """ % (e(os.path.basename(os.path.abspath(run))), e(os.path.abspath(run)), seconds)]
     for note in notes:
         parts.append('<p class="note">%s</p>\n' % e(note))
+    parts.append(provenance_html(run))
     rows = key_numbers(analysis)
     if rows:
         parts.append("<h2>Key numbers</h2>\n<table>\n")

@@ -115,6 +115,18 @@ class ReportFiles(unittest.TestCase):
                 svg = f.read()
             self.assertIn("<text", svg, name)
 
+    def test_provenance(self):
+        with open(os.path.join(self.run_dir, "summary.json")) as f:
+            summary = json.load(f)
+        with open(os.path.join(self.run_dir, "config.toml"), "rb") as f:
+            digest = hashlib.sha256(f.read()).hexdigest()
+        self.assertTrue(summary["source_revision"])
+        self.assertIn("source revision <code>%s</code>" % summary["source_revision"], self.page)
+        self.assertIn("cylpack %s," % summary["cylpack_version"], self.page)
+        self.assertIn("seed 3.", self.page)
+        self.assertIn("SHA-256 <code>%s</code>" % digest, self.page)
+        self.assertIn("../config.toml", self.links)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -13,6 +13,7 @@ number, and a minimum count of numbers must have been matched, so that a page th
 than it should fails too.
 """
 import csv
+import hashlib
 import html.parser
 import json
 import math
@@ -23,6 +24,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 import unittest
 
 try:
@@ -217,6 +219,23 @@ def colour_top(token, c):
     if not 0.98 - 1.0 / len(forces) <= share <= 0.98 + 2.0 / len(forces):
         return "colour top %s: %.3f of the contacts at or below it, not 0.98" % (token, share)
     return None
+
+
+def summary(c):
+    with open(os.path.join(c.run, "summary.json")) as f:
+        return json.load(f)
+
+
+def config_digest(c):
+    with open(os.path.join(c.run, "config.toml"), "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def config_seed(token, c):
+    with open(os.path.join(c.run, "config.toml"), "rb") as f:
+        seed = tomllib.load(f)["run"]["seed"]
+    return None if token == str(seed) else "seed %s, config.toml has run.seed = %r" % (token,
+                                                                                       seed)
 
 
 def stacks_json(key):
@@ -542,6 +561,15 @@ class ReportNumbers(unittest.TestCase):
                 c.whole("header", text, "Run directory: {w}. Made by cylpack report in {} s.",
                         [Text("run directory", lambda c: run),
                          Elsewhere("the report's own run time", within_time)])
+            elif text.startswith("Poured by"):
+                c.whole("provenance", text,
+                        "Poured by cylpack {w}, source revision {w} (summary.json); seed {}.",
+                        [Text("cylpack version", lambda c: summary(c)["cylpack_version"]),
+                         Text("source revision", lambda c: summary(c)["source_revision"]),
+                         Elsewhere("the seed of config.toml", config_seed)])
+            elif text.startswith("Config:"):
+                c.whole("config", text, "Config: config.toml, SHA-256 {w}.",
+                        [Text("SHA-256 of config.toml", config_digest)])
             elif unit["tag"] == "li":
                 # The data files, named as they are on disk.
                 if not os.path.isfile(os.path.join(run, text)):
@@ -550,7 +578,8 @@ class ReportNumbers(unittest.TestCase):
                 c.leftover(unit["tag"], text)
         self.assertEqual(titles, 1)
         self.assert_clean(c)
-        self.assertEqual([e[2] for e in c.elsewhere], ["the report's own run time"])
+        self.assertEqual(sorted(e[2] for e in c.elsewhere),
+                         ["the report's own run time", "the seed of config.toml"])
 
     def test_a_wrong_number_is_caught(self):
         """The comparison itself: one digit off in the last place printed fails."""
