@@ -35,6 +35,14 @@ except ImportError:  # pragma: no cover
 
 FORMATS = ("png", "svg", "pdf")  # every plot is saved in each
 PNG_DPI = 200
+VTK_FILES = ("particles.pvd", "contacts.pvd", "surfaces.vtp")  # linked for ParaView
+# How to open them, as README.md "In ParaView" says it at more length.
+PARAVIEW = ("In ParaView: File > Open particles.pvd (the pour as an animation, one point per "
+            "particle); to see cylinders pick the 3D Glyphs representation, Glyph Type Cylinder, "
+            "Orientation Mode Quaternion on the array orientation, Scale Mode Vector Components "
+            "on size (D, D, L) with scale factor 1, and rotate the glyph 90° about x in its glyph "
+            "transform. contacts.pvd opens the same way (one line per contact); surfaces.vtp is "
+            "the settled bed as cylinder surfaces.")
 GRAVITY = 9.81  # m/s^2, the engine's default (analysis/analyze_run.hpp standard_gravity)
 
 
@@ -443,13 +451,20 @@ margin: 0 6px; vertical-align: middle; } .legend .what { color: #555; }
                      '</figcaption></figure>\n' % (
                          plot["png"], plot["png"], plot["name"], e(plot["caption"]), plot["png"],
                          plot["svg"], plot["pdf"]))
-    data = [n for n in ("analysis.json", "config.toml", "summary.json", "packing.csv",
+    data = [n for n in ("analysis.json", "config.toml", "summary.json", "log.txt", "packing.csv",
                         "contacts.csv") if os.path.exists(os.path.join(run, n))]
     data += sorted(n for n in os.listdir(run) if n.endswith(".csv") and n not in data)
     parts.append("<h2>Data</h2>\n<ul>\n")
     for name in data:
         parts.append('<li><a href="../%s">%s</a></li>\n' % (name, name))
-    parts.append("</ul>\n</body></html>\n")
+    parts.append("</ul>\n")
+    vtk = [n for n in VTK_FILES if os.path.exists(os.path.join(run, n))]
+    if vtk:
+        parts.append("<h2>For ParaView</h2>\n<ul>\n")
+        for name in vtk:
+            parts.append('<li><a href="../%s">%s</a></li>\n' % (name, name))
+        parts.append("</ul>\n<p>%s</p>\n" % e(PARAVIEW))
+    parts.append("</body></html>\n")
     path = os.path.join(out, "index.html")
     with open(path + ".tmp", "w") as f:
         f.write("".join(parts))

@@ -127,6 +127,20 @@ class ReportFiles(unittest.TestCase):
         self.assertIn("SHA-256 <code>%s</code>" % digest, self.page)
         self.assertIn("../config.toml", self.links)
 
+    def test_links_to_the_log_and_the_paraview_files(self):
+        for name in ("log.txt", "particles.pvd", "contacts.pvd", "surfaces.vtp"):
+            self.assertTrue(os.path.exists(os.path.join(self.run_dir, name)), name)
+            self.assertIn("../" + name, self.links)
+        self.assertIn("File &gt; Open particles.pvd", self.page)
+        # The recipe is the README's.
+        readme = " ".join((ROOT / "README.md").read_text().split())
+        for words in ("3D Glyphs", "Orientation Mode *Quaternion*", "`orientation`",
+                      "Vector Components* on `size` (D, D, L)", "90° about x"):
+            self.assertIn(words, readme)
+        for words in ("3D Glyphs", "Orientation Mode Quaternion on the array orientation",
+                      "Vector Components on size (D, D, L)", "90° about x"):
+            self.assertIn(words, self.page)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -570,6 +570,9 @@ class ReportNumbers(unittest.TestCase):
             elif text.startswith("Config:"):
                 c.whole("config", text, "Config: config.toml, SHA-256 {w}.",
                         [Text("SHA-256 of config.toml", config_digest)])
+            elif text.startswith("In ParaView:"):
+                # Its only digits are the recipe's ("3D Glyphs", "90° about x").
+                c.leftover("ParaView", text.replace("3D Glyphs", "").replace("90° about x", ""))
             elif unit["tag"] == "li":
                 # The data files, named as they are on disk.
                 if not os.path.isfile(os.path.join(run, text)):
