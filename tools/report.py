@@ -126,6 +126,21 @@ def rdf_markers(ld, span):
     return markers
 
 
+# The six contact scenarios of analysis.json, in full (no ff / fb / ... on the page).
+SCENARIO_WORDS = ("face–face", "face–band", "face–edge", "band–band", "band–edge", "edge–edge")
+
+
+def chi_form_words(form, long=False):
+    """analysis.json's chi_form in words: which of section 4.5's two order parameters χ is.
+    "both" (L/D = 1, neither prolate nor oblate) reports the prolate one."""
+    words = {"prolate": "prolate form", "oblate": "oblate form",
+             "both": "prolate form"}.get(form, form + " form")
+    if long:
+        words += {"prolate": ", for L/D > 1", "oblate": ", for L/D < 1",
+                  "both": ": L/D = 1 is neither prolate nor oblate"}.get(form, "")
+    return words
+
+
 def make_plots(run, out, analysis, config, plt):
     from matplotlib.ticker import MaxNLocator
     p = Plotter(out, plt)
@@ -181,9 +196,10 @@ def make_plots(run, out, analysis, config, plt):
         ax.set_xlabel(xlabel + ", angle of the axis to the horizontal plane")
         ax.set_ylabel("fraction of particles per bin (–)")
         o = analysis["orientation"]
-        ax.legend(title="χ slab %.3f, bottom %.3f (%s form)" % (
-            o["slab"]["chi"], o["bottom_layer"]["chi"], o["slab"]["chi_form"]), fontsize=8,
-            title_fontsize=8)
+        ax.legend(title="order χ: slab %.3f, bottom layer %.3f\n(%s)" % (
+            o["slab"]["chi"], o["bottom_layer"]["chi"], chi_form_words(o["slab"]["chi_form"],
+                                                                      long=True)),
+            fontsize=8, title_fontsize=8)
         p.save(fig, name, "Orientation: histogram of " + xlabel.split(" ")[0],
                "Axis angle to the horizontal plane for particles in the slab and in the bottom "
                "layer (5° bins, Fig. 9); χ the orientational order of section 4.5.")
@@ -192,7 +208,7 @@ def make_plots(run, out, analysis, config, plt):
     fig, ax = p.figure()
     ax.bar(c["cn"], c["fraction"], width=0.8, color="C0")
     mean = analysis["coordination"]["mean"]
-    ax.axvline(mean, color="C3", ls="--", lw=1, label="mean CN %.3f" % mean)
+    ax.axvline(mean, color="C3", ls="--", lw=1, label="mean coordination number %.3f" % mean)
     ax.set_xlabel("coordination number CN (contacting neighbours)")
     ax.set_ylabel("fraction of slab particles (–)")
     ax.legend(fontsize=8)
@@ -205,7 +221,8 @@ def make_plots(run, out, analysis, config, plt):
     fractions = [f for f, part in zip(c["fraction"], c["part_of"]) if part == ""]
     fig, ax = p.figure()
     ax.bar(range(len(names)), fractions, color="C2")
-    ax.set_xticks(range(len(names)), names, rotation=20, fontsize=8)
+    ax.set_xticks(range(len(names)), [n.replace("-", "–") for n in names], rotation=20,
+                  fontsize=8)
     ax.set_ylabel("fraction of contacts (–)")
     ax.set_xlabel("contact scenario")
     p.save(fig, "scenario_fractions", "Contact-scenario fractions",
@@ -328,14 +345,14 @@ def key_numbers(analysis):
         ("porosity", "%.4f" % a["packing"]["porosity"]),
         ("sphericity", "%.4f" % a["sphericity"]["sphericity"]),
         ("V_ex/V_p (eq. 7b corrected)", "%.4f" % a["excluded_volume_ratio"]["cylinder_7b_corrected"]),
-        ("mean coordination number (std)", "%.3f (%.3f)" % (
+        ("mean coordination number (standard deviation)", "%.3f (%.3f)" % (
             a["coordination"]["mean"], a["coordination"]["standard_deviation"])),
-        ("scenarios ff / fb / fe / bb / be / ee", " / ".join(
+        ("contact scenarios " + " / ".join(SCENARIO_WORDS), " / ".join(
             "%.3f" % a["scenarios"][k] for k in ("face-face", "face-band", "face-edge",
                                                  "band-band", "band-edge", "edge-edge"))),
         ("RDF highest peak", "g = %.3g at r = %.3g min(D,L)" % (a["rdf"]["peak_g"],
                                                                 a["rdf"]["peak_r_over_min_dl"])),
-        ("χ slab / bottom layer (%s form)" % a["orientation"]["slab"]["chi_form"],
+        ("χ slab / bottom layer (%s)" % chi_form_words(a["orientation"]["slab"]["chi_form"]),
          "%.3f ± %.3f / %.3f" % (a["orientation"]["slab"]["chi"],
                                  a["orientation"]["slab"]["chi_%s_standard_error" % (
                                      "oblate" if a["orientation"]["slab"]["chi_form"] == "oblate"

@@ -141,6 +141,24 @@ class ReportFiles(unittest.TestCase):
                       "Vector Components on size (D, D, L)", "90° about x"):
             self.assertIn(words, self.page)
 
+    def test_no_unexplained_abbreviations(self):
+        """Neither the plots' text nor the page use the scenario abbreviations, "std" or
+        "both form"."""
+        banned = re.compile(r"\b(?:ff|fb|fe|bb|be|ee|std)\b|both form")
+        texts = {"index.html": re.sub(r"<[^>]+>", " ", self.page.split("</style>", 1)[1])}
+        for name in self.plot_names():
+            with open(os.path.join(self.out, name + ".svg")) as f:
+                svg = f.read()
+            texts[name + ".svg"] = " ".join(re.findall(r"<text[^>]*>(.*?)</text>", svg, re.S))
+        self.assertIn("face–band", texts["index.html"])
+        self.assertIn("face–band", texts["scenario_fractions.svg"])
+        for name, text in texts.items():
+            self.assertIsNone(banned.search(text), "%s: %r" % (name, text))
+
+    def test_both_form_is_explained(self):
+        self.assertEqual(report.chi_form_words("both"), "prolate form")
+        self.assertIn("neither prolate nor oblate", report.chi_form_words("both", long=True))
+
 
 if __name__ == "__main__":
     unittest.main()
