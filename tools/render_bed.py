@@ -13,6 +13,8 @@ unmirrored: seen from the side (looking along +y) x runs to the right and z up; 
 
 Picture size: at most 800 x 600 pixels (the longer side of the bed fills it), no radiosity,
 anti-aliasing 0.3; a 10,000-particle bed renders in seconds per picture (README "Report").
+Where matplotlib is there, a coloured picture gets its colour bar (range and unit) in a strip
+under the render, in the same PNG, so that the picture used alone still has its scale.
 """
 
 import csv
@@ -183,7 +185,9 @@ def picture_specs(particles, contacts, widths, weight):
     angle_colours = [colour_at(VIRIDIS, abs(p["theta_z_deg"]) / 90.0) for p in particles]
     body = "".join(pov_cylinder(p, c) for p, c in zip(particles, angle_colours))
     legend = {"stops": VIRIDIS, "low": "0° (horizontal)", "high": "90° (vertical)",
-              "label": "|θ_z|, angle of the axis to the horizontal plane"}
+              "label": "|θ_z|, angle of the axis to the horizontal plane",
+              "range": (0.0, 90.0), "unit": "|θ_z| (degrees), angle of the axis to the "
+              "horizontal plane", "extend": "neither"}
     specs.append(("bed_side", "side", body,
                   "The bed from the side (looking along +y), each cylinder coloured by the angle "
                   "of its axis to the horizontal plane (Fig. 3).", legend))
@@ -234,8 +238,48 @@ def picture_specs(particles, contacts, widths, weight):
                       "(thickest %.3g N), colour |f|/mg with mg = %.4g N (Fig. 13)."
                       % (f_max, weight),
                       {"stops": INFERNO[:-1], "low": "0", "high": "≥ %.3g" % colour_top,
-                       "label": "|f| / mg (colour clipped at the 98th percentile)"}))
+                       "label": "|f| / mg (colour clipped at the 98th percentile)",
+                       "range": (0.0, colour_top), "extend": "max",
+                       "unit": "|f| / mg, mg = %.4g N (clipped at the 98th percentile)"
+                               % weight}))
     return specs
+
+
+COLOUR_BAR_PX = 90  # the strip under a render that holds its colour bar
+MIN_WIDTH_PX = 480  # narrower renders are centred on a strip this wide, so the label fits
+
+
+def add_colour_bar(png_path, legend):
+    """Puts the colour bar of `legend` (its stops over its numeric range, with its unit) under
+    the render in png_path, in the same file, so that the picture used alone has its scale.
+    Needs matplotlib; returns False, leaving the render as it is, without it."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib.cm import ScalarMappable
+        from matplotlib.colors import LinearSegmentedColormap, Normalize
+    except ImportError:
+        return False
+    image = plt.imread(png_path)
+    h, w = image.shape[:2]
+    width, height = max(w, MIN_WIDTH_PX), h + COLOUR_BAR_PX
+    dpi = 100
+    fig = plt.figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    ax = fig.add_axes([0.5 * (width - w) / width, COLOUR_BAR_PX / height, w / width, h / height])
+    ax.imshow(image, interpolation="none")
+    ax.set_axis_off()
+    bar = fig.add_axes([0.12, 52.0 / height, 0.76, 14.0 / height])
+    colours = LinearSegmentedColormap.from_list("legend", legend["stops"])
+    scale = fig.colorbar(ScalarMappable(Normalize(*legend["range"]), colours), cax=bar,
+                         orientation="horizontal", extend=legend.get("extend", "neither"))
+    scale.set_label(legend.get("unit", legend["label"]), fontsize=8)
+    scale.ax.tick_params(labelsize=8)
+    tmp = png_path + ".tmp.png"
+    fig.savefig(tmp, dpi=dpi, facecolor="white")
+    plt.close(fig)
+    os.replace(tmp, png_path)
+    return True
 
 
 def render(run, out, widths, weight, povray=None, log=print):
@@ -272,6 +316,8 @@ def render(run, out, widths, weight, povray=None, log=print):
             if result.returncode == 0 and os.path.exists(made) and os.path.getsize(made) > 0:
                 picture["png"] = png
                 log("rendered %s (%d x %d) in %.1f s" % (png, w, h, picture["seconds"]))
+                if legend and add_colour_bar(made, legend):
+                    log("added the colour bar to %s" % png)
             else:
                 tail = (result.stderr or result.stdout).strip().splitlines()[-5:]
                 picture["note"] = "povray failed: " + " / ".join(tail)

@@ -10,6 +10,7 @@ import json
 import os
 import pathlib
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -26,6 +27,7 @@ except ImportError:
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
+import render_bed  # noqa: E402
 import report  # noqa: E402
 
 BINARY = os.environ.get("CYLPACK_BINARY") or (
@@ -45,6 +47,13 @@ class Links(html.parser.HTMLParser):
 
     def handle_starttag(self, tag, attrs):
         self.links += [v for k, v in attrs if k in ("href", "src") and v]
+
+
+class Words(unittest.TestCase):
+    def test_both_form_is_explained(self):
+        self.assertEqual(report.chi_form_words("both"), "prolate form")
+        self.assertIn("neither prolate nor oblate", report.chi_form_words("both", long=True))
+        self.assertEqual(report.chi_form_words("oblate"), "oblate form")
 
 
 class RdfMarkers(unittest.TestCase):
@@ -155,9 +164,22 @@ class ReportFiles(unittest.TestCase):
         for name, text in texts.items():
             self.assertIsNone(banned.search(text), "%s: %r" % (name, text))
 
-    def test_both_form_is_explained(self):
-        self.assertEqual(report.chi_form_words("both"), "prolate form")
-        self.assertIn("neither prolate nor oblate", report.chi_form_words("both", long=True))
+    @unittest.skipIf(shutil.which("povray") is None, "povray is not installed: no renders")
+    def test_coloured_pictures_hold_their_colour_bar(self):
+        """A coloured render gets a strip under it for its colour bar; the stacks' picture
+        (one colour per stack, no scale) does not."""
+        for name, bar in (("bed_side", True), ("bed_below", True),
+                          ("force_network_side", True), ("stacks_side", False)):
+            with open(os.path.join(self.out, name + ".pov")) as f:
+                w, h = map(int, re.search(r"\+W(\d+) \+H(\d+)", f.read()).groups())
+            with open(os.path.join(self.out, name + ".png"), "rb") as f:
+                head = f.read(24)
+            size = (int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big"))
+            if bar:
+                self.assertEqual(size, (max(w, render_bed.MIN_WIDTH_PX),
+                                        h + render_bed.COLOUR_BAR_PX), name)
+            else:
+                self.assertEqual(size, (w, h), name)
 
 
 if __name__ == "__main__":
