@@ -574,8 +574,10 @@ class ReportNumbers(unittest.TestCase):
                 c.whole("config", text, "Config: config.toml, SHA-256 {w}.",
                         [Text("SHA-256 of config.toml", config_digest)])
             elif text.startswith("In ParaView:"):
-                # Its only digits are the recipe's ("3D Glyphs", "90° about x").
-                c.leftover("ParaView", text.replace("3D Glyphs", "").replace("90° about x", ""))
+                # Its only digits are the recipe's.
+                for words in ("3D Glyphs", "scale factor 1", "90° about x"):
+                    text = text.replace(words, "")
+                c.leftover("ParaView", text)
             elif unit["tag"] == "li":
                 # The data files, named as they are on disk.
                 if not os.path.isfile(os.path.join(run, text)):
