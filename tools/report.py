@@ -141,6 +141,13 @@ def chi_form_words(form, long=False):
     return words
 
 
+def stack_bar_offsets(levels):
+    """Bar width and offsets of `levels` bars side by side, the group centred on the integer
+    size it belongs to and 0.8 wide."""
+    width = 0.8 / max(1, levels)
+    return width, [(k - 0.5 * (levels - 1)) * width for k in range(levels)]
+
+
 def make_plots(run, out, analysis, config, plt):
     from matplotlib.ticker import MaxNLocator
     p = Plotter(out, plt)
@@ -233,17 +240,21 @@ def make_plots(run, out, analysis, config, plt):
     fig, ax = p.figure()
     levels = [s["delta_cr_over_R"] for s in analysis["stacks"]]
     if c.get("size"):
-        width = 0.8 / max(1, len(levels))
-        for k, level in enumerate(levels):
-            offset = (k - 0.5 * (len(levels) - 1)) * width
+        width, offsets = stack_bar_offsets(len(levels))
+        for k, (level, offset) in enumerate(zip(levels, offsets)):
             sizes = [s for s, d in zip(c["size"], c["delta_cr_over_r"]) if d == level]
             counts = [n for n, d in zip(c["count"], c["delta_cr_over_r"]) if d == level]
             ax.bar([s + offset for s in sizes], counts, width=width,
                    label="δ_cr = %g R" % level)
         ax.legend(fontsize=8)
         # Sizes and counts are whole numbers: integer ticks only, each size's group of bars
-        # centred on it.
-        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        # centred on it, and half a size of room on either side.
+        smallest, largest = int(min(c["size"])), int(max(c["size"]))
+        ax.set_xlim(smallest - 0.6, largest + 0.6)
+        if largest - smallest <= 20:
+            ax.set_xticks(range(smallest, largest + 1))
+        else:
+            ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     else:
         ax.text(0.5, 0.5, "no stacks at any δ_cr", ha="center", transform=ax.transAxes)

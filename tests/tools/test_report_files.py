@@ -56,6 +56,15 @@ class Words(unittest.TestCase):
         self.assertEqual(report.chi_form_words("oblate"), "oblate form")
 
 
+class StackBars(unittest.TestCase):
+    def test_groups_centred_on_the_integer_size(self):
+        for levels in (1, 2, 3, 4):
+            width, offsets = report.stack_bar_offsets(levels)
+            self.assertAlmostEqual(sum(offsets), 0.0)
+            self.assertAlmostEqual(offsets[-1] + 0.5 * width, 0.4)
+            self.assertAlmostEqual(offsets[0] - 0.5 * width, -0.4)
+
+
 class RdfMarkers(unittest.TestCase):
     def test_coinciding_markers_share_one_label(self):
         markers = report.rdf_markers(1.0, (0.0, 5.0))
