@@ -41,8 +41,9 @@ PARAVIEW = ("In ParaView: File > Open particles.pvd (the pour as an animation, o
             "particle); to see cylinders pick the 3D Glyphs representation, Glyph Type Cylinder, "
             "Orientation Mode Quaternion on the array orientation, Scale Mode Vector Components "
             "on size (D, D, L) with scale factor 1, and rotate the glyph 90° about x in its glyph "
-            "transform. contacts.pvd opens the same way (one line per contact); surfaces.vtp is "
-            "the settled bed as cylinder surfaces.")
+            "transform. contacts.pvd (File > Open) is the contact network, one line per contact "
+            "coloured by the normal force fn; surfaces.vtp (File > Open) is the settled bed as "
+            "cylinder surfaces.")
 GRAVITY = 9.81  # m/s^2, the engine's default (analysis/analyze_run.hpp standard_gravity)
 
 
