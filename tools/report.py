@@ -5,7 +5,8 @@
 
 Reads what `cylpack analyze RUN` wrote (analysis.json and the CSV curves) and RUN/config.toml,
 packing.csv and contacts.csv, and writes into RUN/report/ (or --out):
-  <measure>.png and .svg   one plot per measure, made with matplotlib (python3-matplotlib)
+  <measure>.png/.svg/.pdf one plot per measure, made with matplotlib (python3-matplotlib):
+                          PNG at 200 dpi, SVG with its text as text, PDF
   <picture>.pov and .png   POV-Ray scenes of the bed and their renders (povray)
   index.html               all of it with a table of key numbers; relative links only
 A missing matplotlib or povray is not an error: the script says what to install (on stderr,
@@ -15,6 +16,7 @@ read the run at all.
 
 import argparse
 import csv
+import hashlib
 import html
 import json
 import math
@@ -31,6 +33,17 @@ try:
 except ImportError:  # pragma: no cover
     tomllib = None
 
+FORMATS = ("png", "svg", "pdf")  # every plot is saved in each
+PNG_DPI = 200
+VTK_FILES = ("particles.pvd", "contacts.pvd", "surfaces.vtp")  # linked for ParaView
+# How to open them, as README.md "In ParaView" says it at more length.
+PARAVIEW = ("In ParaView: File > Open particles.pvd (the pour as an animation, one point per "
+            "particle); to see cylinders pick the 3D Glyphs representation, Glyph Type Cylinder, "
+            "Orientation Mode Quaternion on the array orientation, Scale Mode Vector Components "
+            "on size (D, D, L) with scale factor 1, and rotate the glyph 90° about x in its glyph "
+            "transform. contacts.pvd (File > Open) is the contact network, one line per contact "
+            "coloured by the normal force fn; surfaces.vtp (File > Open) is the settled bed as "
+            "cylinder surfaces.")
 GRAVITY = 9.81  # m/s^2, the engine's default (analysis/analyze_run.hpp standard_gravity)
 
 
@@ -72,7 +85,7 @@ def read_config(run):
 
 
 class Plotter:
-    """One figure per measure, saved as PNG and SVG with a caption line under the axes."""
+    """One figure per measure, saved as PNG, SVG and PDF with a caption line under the axes."""
 
     def __init__(self, out, plt):
         self.out, self.plt, self.plots = out, plt, []
@@ -85,14 +98,59 @@ class Plotter:
         fig.suptitle(title, fontsize=11)
         fig.text(0.5, 0.01, caption, ha="center", va="bottom", fontsize=7.5, wrap=True)
         fig.tight_layout(rect=(0, 0.07, 1, 1))
-        for ext in ("png", "svg"):
-            fig.savefig(os.path.join(self.out, name + "." + ext), dpi=110)
+        # PNG at 200 dpi for the page; SVG with its text kept as text (searchable, editable;
+        # svg.fonttype "none") and PDF for papers.
+        with self.plt.rc_context({"svg.fonttype": "none", "pdf.fonttype": 42}):
+            for ext in FORMATS:
+                fig.savefig(os.path.join(self.out, name + "." + ext), dpi=PNG_DPI)
         self.plt.close(fig)
-        self.plots.append({"name": name, "title": title, "caption": caption,
-                           "png": name + ".png", "svg": name + ".svg"})
+        plot = {"name": name, "title": title, "caption": caption}
+        plot.update({ext: name + "." + ext for ext in FORMATS})
+        self.plots.append(plot)
+
+
+def rdf_markers(ld, span):
+    """(r / min(D, L), label) of the RDF's reference distances min(D, L), (D+L)/2 and max(D, L)
+    inside span, those at the same distance merged into one label ("min(D, L) = (D+L)/2 =
+    max(D, L)" at L/D = 1). The caller puts each label on its own line, so that labels of
+    distances close to each other (L/D near 1) do not overlap either."""
+    ratio = max(ld, 1 / ld)
+    markers = []
+    for peak, label in ((1.0, "min(D, L)"), (0.5 * (1 + ratio), "(D+L)/2"),
+                        (ratio, "max(D, L)")):
+        if not span[0] <= peak <= span[1]:
+            continue
+        if markers and abs(markers[-1][0] - peak) <= 1e-9 * peak:
+            markers[-1] = (markers[-1][0], markers[-1][1] + " = " + label)
+        else:
+            markers.append((peak, label))
+    return markers
+
+
+# The six contact scenarios of analysis.json, in full (no ff / fb / ... on the page).
+SCENARIO_WORDS = ("face–face", "face–band", "face–edge", "band–band", "band–edge", "edge–edge")
+
+
+def chi_form_words(form, long=False):
+    """analysis.json's chi_form in words: which of section 4.5's two order parameters χ is.
+    "both" (L/D = 1, neither prolate nor oblate) reports the prolate one."""
+    words = {"prolate": "prolate form", "oblate": "oblate form",
+             "both": "prolate form"}.get(form, form + " form")
+    if long:
+        words += {"prolate": ", for L/D > 1", "oblate": ", for L/D < 1",
+                  "both": ": L/D = 1 is neither prolate nor oblate"}.get(form, "")
+    return words
+
+
+def stack_bar_offsets(levels):
+    """Bar width and offsets of `levels` bars side by side, the group centred on the integer
+    size it belongs to and 0.8 wide."""
+    width = 0.8 / max(1, levels)
+    return width, [(k - 0.5 * (levels - 1)) * width for k in range(levels)]
 
 
 def make_plots(run, out, analysis, config, plt):
+    from matplotlib.ticker import MaxNLocator
     p = Plotter(out, plt)
     d_p = config["d_p"]
     weight = config["weight"]
@@ -122,11 +180,13 @@ def make_plots(run, out, analysis, config, plt):
         fig, ax = p.figure()
         ax.plot(c["r_over_min_dl"], c["g"], "-", lw=1.0, color="C0")
         ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
-        for peak, label in ((1.0, "min(D,L)"), (0.5 * (1 + max(ld, 1 / ld)), "(D+L)/2"),
-                            (max(ld, 1 / ld), "max(D,L)")):
-            if c["r_over_min_dl"] and min(c["r_over_min_dl"]) <= peak <= max(c["r_over_min_dl"]):
+        if c["r_over_min_dl"]:
+            span = (min(c["r_over_min_dl"]), max(c["r_over_min_dl"]))
+            top = ax.get_ylim()[1]
+            for k, (peak, label) in enumerate(rdf_markers(ld, span)):
                 ax.axvline(peak, color="C3", lw=0.6, ls="--")
-                ax.text(peak, ax.get_ylim()[1] * 0.95, " " + label, fontsize=7, color="C3")
+                ax.text(peak, top * (0.95 - 0.06 * k), " " + label, fontsize=7, color="C3",
+                        va="top")
         ax.set_xlabel("r / min(D, L) (min(D, L) = %.4g m)" % analysis["rdf"]["length_unit_m"])
         ax.set_ylabel("g(r) (–)")
         p.save(fig, name, title, "g(r) of particle centres, %s; normalised so that g → 1 far "
@@ -144,9 +204,10 @@ def make_plots(run, out, analysis, config, plt):
         ax.set_xlabel(xlabel + ", angle of the axis to the horizontal plane")
         ax.set_ylabel("fraction of particles per bin (–)")
         o = analysis["orientation"]
-        ax.legend(title="χ slab %.3f, bottom %.3f (%s form)" % (
-            o["slab"]["chi"], o["bottom_layer"]["chi"], o["slab"]["chi_form"]), fontsize=8,
-            title_fontsize=8)
+        ax.legend(title="order χ: slab %.3f, bottom layer %.3f\n(%s)" % (
+            o["slab"]["chi"], o["bottom_layer"]["chi"], chi_form_words(o["slab"]["chi_form"],
+                                                                      long=True)),
+            fontsize=8, title_fontsize=8)
         p.save(fig, name, "Orientation: histogram of " + xlabel.split(" ")[0],
                "Axis angle to the horizontal plane for particles in the slab and in the bottom "
                "layer (5° bins, Fig. 9); χ the orientational order of section 4.5.")
@@ -155,7 +216,7 @@ def make_plots(run, out, analysis, config, plt):
     fig, ax = p.figure()
     ax.bar(c["cn"], c["fraction"], width=0.8, color="C0")
     mean = analysis["coordination"]["mean"]
-    ax.axvline(mean, color="C3", ls="--", lw=1, label="mean CN %.3f" % mean)
+    ax.axvline(mean, color="C3", ls="--", lw=1, label="mean coordination number %.3f" % mean)
     ax.set_xlabel("coordination number CN (contacting neighbours)")
     ax.set_ylabel("fraction of slab particles (–)")
     ax.legend(fontsize=8)
@@ -168,7 +229,8 @@ def make_plots(run, out, analysis, config, plt):
     fractions = [f for f, part in zip(c["fraction"], c["part_of"]) if part == ""]
     fig, ax = p.figure()
     ax.bar(range(len(names)), fractions, color="C2")
-    ax.set_xticks(range(len(names)), names, rotation=20, fontsize=8)
+    ax.set_xticks(range(len(names)), [n.replace("-", "–") for n in names], rotation=20,
+                  fontsize=8)
     ax.set_ylabel("fraction of contacts (–)")
     ax.set_xlabel("contact scenario")
     p.save(fig, "scenario_fractions", "Contact-scenario fractions",
@@ -179,12 +241,22 @@ def make_plots(run, out, analysis, config, plt):
     fig, ax = p.figure()
     levels = [s["delta_cr_over_R"] for s in analysis["stacks"]]
     if c.get("size"):
-        for k, level in enumerate(levels):
+        width, offsets = stack_bar_offsets(len(levels))
+        for k, (level, offset) in enumerate(zip(levels, offsets)):
             sizes = [s for s, d in zip(c["size"], c["delta_cr_over_r"]) if d == level]
             counts = [n for n, d in zip(c["count"], c["delta_cr_over_r"]) if d == level]
-            ax.bar([s + (k - 1) * 0.27 for s in sizes], counts, width=0.27,
+            ax.bar([s + offset for s in sizes], counts, width=width,
                    label="δ_cr = %g R" % level)
         ax.legend(fontsize=8)
+        # Sizes and counts are whole numbers: integer ticks only, each size's group of bars
+        # centred on it, and half a size of room on either side.
+        smallest, largest = int(min(c["size"])), int(max(c["size"]))
+        ax.set_xlim(smallest - 0.6, largest + 0.6)
+        if largest - smallest <= 20:
+            ax.set_xticks(range(smallest, largest + 1))
+        else:
+            ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     else:
         ax.text(0.5, 0.5, "no stacks at any δ_cr", ha="center", transform=ax.transAxes)
     ax.set_xlabel("stack size (particles)")
@@ -203,9 +275,16 @@ def make_plots(run, out, analysis, config, plt):
         xs = [x for x, n in zip(c["f_over_mean_centre"], c["count"]) if n > 0]
         ys = [y for y, n in zip(c["probability_density"], c["count"]) if n > 0]
         ax.plot(xs, ys, "o-" if log else "s-", ms=3, lw=1, color="C0", label="contacts in slab")
-        grid = [0.02 * k for k in range(1, 300)]
-        ax.plot(grid, [math.exp(-x) for x in grid], color="0.6", lw=0.8, ls=":",
-                label="exp(−f/⟨f⟩)")
+        # The reference exp(-f/<f>) over the whole range of the data (log-spaced on the log
+        # axis), drawn above the data in a colour of its own.
+        low, high = (min(xs), max(xs)) if xs else (0.01, 6.0)
+        low, high = min(low, 0.01) if log else 0.0, max(high, 1.0)
+        if log:
+            grid = [low * (high / low) ** (k / 400) for k in range(401)]
+        else:
+            grid = [low + (high - low) * k / 400 for k in range(401)]
+        ax.plot(grid, [math.exp(-x) for x in grid], color="C3", lw=1.4, ls="--", zorder=5,
+                label="reference exp(−f/⟨f⟩)")
         ax.set_yscale("log")
         if log:
             ax.set_xscale("log")
@@ -278,14 +357,14 @@ def key_numbers(analysis):
         ("porosity", "%.4f" % a["packing"]["porosity"]),
         ("sphericity", "%.4f" % a["sphericity"]["sphericity"]),
         ("V_ex/V_p (eq. 7b corrected)", "%.4f" % a["excluded_volume_ratio"]["cylinder_7b_corrected"]),
-        ("mean coordination number (std)", "%.3f (%.3f)" % (
+        ("mean coordination number (standard deviation)", "%.3f (%.3f)" % (
             a["coordination"]["mean"], a["coordination"]["standard_deviation"])),
-        ("scenarios ff / fb / fe / bb / be / ee", " / ".join(
+        ("contact scenarios " + " / ".join(SCENARIO_WORDS), " / ".join(
             "%.3f" % a["scenarios"][k] for k in ("face-face", "face-band", "face-edge",
                                                  "band-band", "band-edge", "edge-edge"))),
         ("RDF highest peak", "g = %.3g at r = %.3g min(D,L)" % (a["rdf"]["peak_g"],
                                                                 a["rdf"]["peak_r_over_min_dl"])),
-        ("χ slab / bottom layer (%s form)" % a["orientation"]["slab"]["chi_form"],
+        ("χ slab / bottom layer (%s)" % chi_form_words(a["orientation"]["slab"]["chi_form"]),
          "%.3f ± %.3f / %.3f" % (a["orientation"]["slab"]["chi"],
                                  a["orientation"]["slab"]["chi_%s_standard_error" % (
                                      "oblate" if a["orientation"]["slab"]["chi_form"] == "oblate"
@@ -317,6 +396,49 @@ def legend_html(legend):
                         html.escape(legend["label"])))
 
 
+def provenance(run):
+    """What made the run: cylpack version and source revision (summary.json), the seed and the
+    config's SHA-256 (config.toml); None for what the run does not have."""
+    found = {"version": None, "revision": None, "seed": None, "config_sha256": None}
+    summary = os.path.join(run, "summary.json")
+    if os.path.exists(summary):
+        try:
+            with open(summary) as f:
+                data = json.load(f)
+            found["version"] = data.get("cylpack_version") or None
+            found["revision"] = data.get("source_revision") or None
+        except (OSError, ValueError):
+            pass
+    config = os.path.join(run, "config.toml")
+    if os.path.exists(config):
+        with open(config, "rb") as f:
+            raw = f.read()
+        found["config_sha256"] = hashlib.sha256(raw).hexdigest()
+        if tomllib is not None:
+            try:
+                seed = tomllib.loads(raw.decode("utf-8")).get("run", {}).get("seed")
+                found["seed"] = seed if isinstance(seed, int) else None
+            except (ValueError, UnicodeDecodeError):
+                pass
+    return found
+
+
+def provenance_html(run):
+    e = html.escape
+    p = provenance(run)
+    unknown = "unknown"
+    parts = ["<h2>Provenance</h2>\n",
+             "<p>Poured by cylpack %s, source revision <code>%s</code> (summary.json); "
+             "seed %s.</p>\n" % (e(p["version"] or unknown), e(p["revision"] or unknown),
+                                  unknown if p["seed"] is None else p["seed"])]
+    if p["config_sha256"]:
+        parts.append('<p>Config: <a href="../config.toml">config.toml</a>, SHA-256 '
+                     '<code>%s</code>.</p>\n' % p["config_sha256"])
+    else:
+        parts.append("<p>Config: no config.toml in the run.</p>\n")
+    return "".join(parts)
+
+
 def write_index(out, run, analysis, plots, pictures, notes, seconds):
     e = html.escape
     parts = ["""<!DOCTYPE html>
@@ -335,6 +457,7 @@ margin: 0 6px; vertical-align: middle; } .legend .what { color: #555; }
 """ % (e(os.path.basename(os.path.abspath(run))), e(os.path.abspath(run)), seconds)]
     for note in notes:
         parts.append('<p class="note">%s</p>\n' % e(note))
+    parts.append(provenance_html(run))
     rows = key_numbers(analysis)
     if rows:
         parts.append("<h2>Key numbers</h2>\n<table>\n")
@@ -353,15 +476,24 @@ margin: 0 6px; vertical-align: middle; } .legend .what { color: #555; }
     parts.append("<h2>Plots</h2>\n")
     for plot in plots:
         parts.append('<figure><a href="%s"><img src="%s" alt="%s"></a><figcaption>%s '
-                     '(<a href="%s">SVG</a>)</figcaption></figure>\n' % (
-                         plot["svg"], plot["png"], plot["name"], e(plot["caption"]), plot["svg"]))
-    data = [n for n in ("analysis.json", "config.toml", "summary.json", "packing.csv",
+                     '(<a href="%s">PNG</a>, <a href="%s">SVG</a>, <a href="%s">PDF</a>)'
+                     '</figcaption></figure>\n' % (
+                         plot["png"], plot["png"], plot["name"], e(plot["caption"]), plot["png"],
+                         plot["svg"], plot["pdf"]))
+    data = [n for n in ("analysis.json", "config.toml", "summary.json", "log.txt", "packing.csv",
                         "contacts.csv") if os.path.exists(os.path.join(run, n))]
     data += sorted(n for n in os.listdir(run) if n.endswith(".csv") and n not in data)
     parts.append("<h2>Data</h2>\n<ul>\n")
     for name in data:
         parts.append('<li><a href="../%s">%s</a></li>\n' % (name, name))
-    parts.append("</ul>\n</body></html>\n")
+    parts.append("</ul>\n")
+    vtk = [n for n in VTK_FILES if os.path.exists(os.path.join(run, n))]
+    if vtk:
+        parts.append("<h2>For ParaView</h2>\n<ul>\n")
+        for name in vtk:
+            parts.append('<li><a href="../%s">%s</a></li>\n' % (name, name))
+        parts.append("</ul>\n<p>%s</p>\n" % e(PARAVIEW))
+    parts.append("</body></html>\n")
     path = os.path.join(out, "index.html")
     with open(path + ".tmp", "w") as f:
         f.write("".join(parts))

@@ -13,6 +13,7 @@ number, and a minimum count of numbers must have been matched, so that a page th
 than it should fails too.
 """
 import csv
+import hashlib
 import html.parser
 import json
 import math
@@ -23,6 +24,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 import unittest
 
 try:
@@ -219,6 +221,23 @@ def colour_top(token, c):
     return None
 
 
+def summary(c):
+    with open(os.path.join(c.run, "summary.json")) as f:
+        return json.load(f)
+
+
+def config_digest(c):
+    with open(os.path.join(c.run, "config.toml"), "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def config_seed(token, c):
+    with open(os.path.join(c.run, "config.toml"), "rb") as f:
+        seed = tomllib.load(f)["run"]["seed"]
+    return None if token == str(seed) else "seed %s, config.toml has run.seed = %r" % (token,
+                                                                                       seed)
+
+
 def stacks_json(key):
     return [Json("stacks.%d.%s" % (k, key)) for k in range(3)]
 
@@ -239,15 +258,18 @@ TABLE = [
     ("sphericity", [], "{}", [Json("sphericity.sphericity")]),
     ("V_ex/V_p (eq. 7b corrected)", [], "{}",
      [Json("excluded_volume_ratio.cylinder_7b_corrected")]),
-    ("mean coordination number (std)", [], "{} ({})",
+    ("mean coordination number (standard deviation)", [], "{} ({})",
      [Json("coordination.mean"), Json("coordination.standard_deviation")]),
-    ("scenarios ff / fb / fe / bb / be / ee", [], " / ".join(["{}"] * 6),
+    ("contact scenarios face–face / face–band / face–edge / band–band / band–edge / edge–edge",
+     [], " / ".join(["{}"] * 6),
      [Json("scenarios." + k) for k in ("face-face", "face-band", "face-edge", "band-band",
                                        "band-edge", "edge-edge")]),
     ("RDF highest peak", [], "g = {} at r = {} min(D,L)",
      [Json("rdf.peak_g"), Json("rdf.peak_r_over_min_dl")]),
     ("χ slab / bottom layer ({w} form)",
-     [Text("χ form", lambda c: c.analysis["orientation"]["slab"]["chi_form"])], "{} ± {} / {}",
+     # "both" (L/D = 1) reports the prolate form, and says so.
+     [Text("χ form", lambda c: c.analysis["orientation"]["slab"]["chi_form"].replace(
+         "both", "prolate"))], "{} ± {} / {}",
      [Json("orientation.slab.chi"), Derived("standard error of orientation.slab.chi",
                                             chi_standard_error),
       Json("orientation.bottom_layer.chi")]),
@@ -542,6 +564,20 @@ class ReportNumbers(unittest.TestCase):
                 c.whole("header", text, "Run directory: {w}. Made by cylpack report in {} s.",
                         [Text("run directory", lambda c: run),
                          Elsewhere("the report's own run time", within_time)])
+            elif text.startswith("Poured by"):
+                c.whole("provenance", text,
+                        "Poured by cylpack {w}, source revision {w} (summary.json); seed {}.",
+                        [Text("cylpack version", lambda c: summary(c)["cylpack_version"]),
+                         Text("source revision", lambda c: summary(c)["source_revision"]),
+                         Elsewhere("the seed of config.toml", config_seed)])
+            elif text.startswith("Config:"):
+                c.whole("config", text, "Config: config.toml, SHA-256 {w}.",
+                        [Text("SHA-256 of config.toml", config_digest)])
+            elif text.startswith("In ParaView:"):
+                # Its only digits are the recipe's.
+                for words in ("3D Glyphs", "scale factor 1", "90° about x"):
+                    text = text.replace(words, "")
+                c.leftover("ParaView", text)
             elif unit["tag"] == "li":
                 # The data files, named as they are on disk.
                 if not os.path.isfile(os.path.join(run, text)):
@@ -550,7 +586,8 @@ class ReportNumbers(unittest.TestCase):
                 c.leftover(unit["tag"], text)
         self.assertEqual(titles, 1)
         self.assert_clean(c)
-        self.assertEqual([e[2] for e in c.elsewhere], ["the report's own run time"])
+        self.assertEqual(sorted(e[2] for e in c.elsewhere),
+                         ["the report's own run time", "the seed of config.toml"])
 
     def test_a_wrong_number_is_caught(self):
         """The comparison itself: one digit off in the last place printed fails."""
