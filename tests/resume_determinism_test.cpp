@@ -73,30 +73,9 @@ std::vector<std::string> pour_arguments(const std::vector<std::string>& sets,
     return arguments;
 }
 
-// Starts `cylpack arguments` with stdout and stderr into output. OMP_WAIT_POLICY=passive keeps
-// idle OpenMP workers from spinning on the shared cores (a 2-thread pour beside a busy core
-// otherwise takes ten times as long); it does not change a bit of the results.
+// Starts `cylpack arguments` with stdout and stderr into output (support/command.hpp).
 pid_t start(const std::vector<std::string>& arguments, const fs::path& output) {
-    std::vector<std::string> words{CYLPACK_BINARY};
-    words.insert(words.end(), arguments.begin(), arguments.end());
-    std::vector<char*> argv;
-    for (auto& w : words) argv.push_back(w.data());
-    argv.push_back(nullptr);
-    std::vector<std::string> environment{"OMP_WAIT_POLICY=passive"};
-    for (char** e = environ; *e != nullptr; ++e)
-        if (std::string_view(*e).substr(0, 16) != "OMP_WAIT_POLICY=") environment.emplace_back(*e);
-    std::vector<char*> envp;
-    for (auto& e : environment) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, output.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    pid_t pid = -1;
-    const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&actions);
-    return error == 0 ? pid : -1;
+    return cylpack::testing::start_in_background(CYLPACK_BINARY, arguments, output);
 }
 
 // The raw wait status of a child of this process; -1 when it is not one.

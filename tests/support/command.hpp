@@ -23,7 +23,9 @@ CommandResult run_captured(const std::string& binary, const std::string& argumen
                            const std::filesystem::path& capture_prefix);
 
 // Starts `binary arguments...` without waiting, stdout and stderr into output; the child's pid,
-// or -1 when it cannot be started. The caller waits for it (waitpid).
+// or -1 when it cannot be started. The caller waits for it (waitpid). OMP_WAIT_POLICY=passive
+// keeps the child's idle OpenMP workers from spinning on shared cores (a 2-thread pour beside a
+// busy core otherwise takes ten times as long); it does not change a bit of the results.
 pid_t start_in_background(const std::string& binary, const std::vector<std::string>& arguments,
                           const std::filesystem::path& output);
 
