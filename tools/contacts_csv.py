@@ -13,6 +13,18 @@ WALL_J = -1
 WALL_NAME = re.compile(r"floor|x0|x1|y0|y1|tube|mesh:[0-9]+")
 
 
+NUMERIC = ("overlap", "nx", "ny", "nz", "px", "py", "pz", "fn", "ftx", "fty", "ftz")
+
+
+def check_fields(row, fieldnames, where):
+    """Raises ValueError, naming `where`, when a csv.DictReader row has fewer or more fields than
+    the header (a file cut short or damaged)."""
+    if None in row or None in row.values():
+        fields = len(fieldnames) - list(row.values()).count(None) + len(row.get(None) or [])
+        raise ValueError("%s: %d fields where the header has %d: the file is damaged or cut short"
+                         % (where, fields, len(fieldnames)))
+
+
 def contact_row(row, where="contacts.csv"):
     """A csv.DictReader row of contacts.csv as the current form: a new dict with `j` an int (-1
     for a wall), `partner` 'particle' or 'wall', and `wall` the wall's name ('' for a particle).
@@ -53,7 +65,18 @@ def contact_rows(lines, name="contacts.csv"):
     """Every row of a contacts.csv text (an open file or any iterable of lines) as contact_row
     gives it; a row's problem names the file and line."""
     reader = csv.DictReader(lines)
-    return [contact_row(r, "%s:%d" % (name, reader.line_num)) for r in reader]
+    rows = []
+    for r in reader:
+        where = "%s:%d" % (name, reader.line_num)
+        check_fields(r, reader.fieldnames, where)
+        for k in NUMERIC:
+            if k in r:
+                try:
+                    float(r[k])
+                except ValueError:
+                    raise ValueError("%s: %s = %r is not a number" % (where, k, r[k])) from None
+        rows.append(contact_row(r, where))
+    return rows
 
 
 def read_contacts(path):

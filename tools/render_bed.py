@@ -66,15 +66,31 @@ def axis_of(qw, qx, qy, qz):
     return (2 * (qx * qz + qw * qy), 2 * (qy * qz - qw * qx), 1 - 2 * (qx * qx + qy * qy))
 
 
+def checked_rows(path):
+    """(row, "path:line") of the CSV file at path, each row with as many fields as the header and
+    every field a number; raises ValueError naming the file and line."""
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        rows = []
+        for r in reader:
+            where = "%s:%d" % (path, reader.line_num)
+            contacts_csv.check_fields(r, reader.fieldnames, where)
+            for k, v in r.items():
+                try:
+                    float(v)
+                except ValueError:
+                    raise ValueError("%s: %s = %r is not a number" % (where, k, v)) from None
+            rows.append((r, where))
+    return rows
+
+
 def read_particles(run):
     """Particles by id from particle_measures.csv; from packing.csv alone (no stacks) when the
     analysis could not be made, so that the bed pictures need no analysis."""
     measures = os.path.join(run, "particle_measures.csv")
     if not os.path.exists(measures):
-        with open(os.path.join(run, "packing.csv"), newline="") as f:
-            rows = list(csv.DictReader(f))
         particles = []
-        for r in rows:
+        for r, where in checked_rows(os.path.join(run, "packing.csv")):
             a = axis_of(*(float(r[k]) for k in ("qw", "qx", "qy", "qz")))
             particles.append({"id": int(r["id"]), "x_m": float(r["x"]), "y_m": float(r["y"]),
                               "z_m": float(r["z"]), "ax": a[0], "ay": a[1], "az": a[2],
@@ -83,10 +99,8 @@ def read_particles(run):
                               "stacks": {}})
         particles.sort(key=lambda p: p["id"])
         return particles
-    with open(measures, newline="") as f:
-        rows = list(csv.DictReader(f))
     particles = []
-    for r in rows:
+    for r, where in checked_rows(measures):
         p = {k: float(r[k]) for k in ("x_m", "y_m", "z_m", "ax", "ay", "az", "R_m", "L_m",
                                        "theta_z_deg")}
         p["id"] = int(r["id"])

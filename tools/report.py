@@ -38,18 +38,34 @@ def warn(message):
     print("warning: " + message, file=sys.stderr)
 
 
+class InputError(Exception):
+    """A file of the run that cannot be read: its message names the file (and line)."""
+
+
 def read_columns(path):
-    """CSV file -> {column: [values]}, numbers as floats where they parse."""
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    columns = {}
-    for r in rows:
-        for k, v in r.items():
-            try:
-                value = float(v)
-            except (TypeError, ValueError):
-                value = v
-            columns.setdefault(k, []).append(value)
+    """CSV file -> {column: [values]}, numbers as floats where they parse; every column of the
+    header is there, with no values when the file has only its header. Raises InputError, naming
+    the file and line, for a missing file or a row whose field count differs from the header's
+    (a file cut short)."""
+    try:
+        with open(path, newline="") as f:
+            reader = csv.DictReader(f)
+            columns = {k: [] for k in (reader.fieldnames or [])}
+            for r in reader:
+                if None in r or None in r.values():
+                    fields = (len(reader.fieldnames) - list(r.values()).count(None)
+                              + len(r.get(None) or []))
+                    raise InputError("%s:%d: %d fields where the header has %d: the file is "
+                                     "damaged or cut short"
+                                     % (path, reader.line_num, fields, len(reader.fieldnames)))
+                for k, v in r.items():
+                    try:
+                        value = float(v)
+                    except (TypeError, ValueError):
+                        value = v
+                    columns[k].append(value)
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        raise InputError("%s: %s" % (path, e)) from None
     return columns
 
 
@@ -139,6 +155,9 @@ def make_plots(run, out, analysis, config, plt):
         for suffix, label, colour in (("", "slab", "C0"), ("_bottom", "bottom layer", "C1")):
             c = read_columns(at(name + suffix + ".csv"))
             lows, highs, fractions = c[column + "_low"], c[column + "_high"], c["fraction"]
+            if not lows:  # no particle there (a pour too short to form a bottom layer)
+                ax.plot([], [], color=colour, lw=1.4, label=label + ": no particles")
+                continue
             ax.stairs(fractions, [lows[0]] + highs, label=label, color=colour, lw=1.4)
         ax.set_xlim(*span)
         ax.set_xlabel(xlabel + ", angle of the axis to the horizontal plane")
@@ -222,11 +241,16 @@ def make_plots(run, out, analysis, config, plt):
     zs = [z / d_p for z, n in zip(c["z_centre_m"], c["contact_count"]) if n > 0]
     fs = [m / weight for m, n in zip(c["mean_force_N"], c["contact_count"]) if n > 0]
     ax.plot(fs, zs, "o-", ms=3, lw=1, color="C3")
+    caption = ("Mean total force of the inter-particle contacts in bins of d_p by the height of "
+               "their contact point, whole bed; the weight above grows towards the floor "
+               "(section 4.6).")
+    if not zs:  # a pour too short for any inter-particle contact: an empty plot that says so
+        empty = "No inter-particle contacts: force_profile.csv has no rows."
+        ax.text(0.5, 0.5, empty, transform=ax.transAxes, ha="center", va="center", fontsize=9)
+        caption += " " + empty
     ax.set_xlabel("mean contact force / mg (mg = %.4g N)" % weight)
     ax.set_ylabel("height of the contact point z / d_p")
-    p.save(fig, "force_profile", "Vertical force profile",
-           "Mean total force of the inter-particle contacts in bins of d_p by the height of their "
-           "contact point, whole bed; the weight above grows towards the floor (section 4.6).")
+    p.save(fig, "force_profile", "Vertical force profile", caption)
 
     c = read_columns(at("excluded_volume_curves.csv"))
     fig, ax = p.figure()
@@ -369,6 +393,16 @@ margin: 0 6px; vertical-align: middle; } .legend .what { color: #555; }
 
 
 def main(argv):
+    """Exit status 0 written, 1 failed, 2 a file of the run cannot be read (one line on stderr
+    naming it)."""
+    try:
+        return make_report(argv)
+    except InputError as e:
+        print("cylpack report: %s" % e, file=sys.stderr)
+        return 2
+
+
+def make_report(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("run")
     parser.add_argument("--out", help="report folder (default RUN/report)")
@@ -389,8 +423,11 @@ def main(argv):
     analysis = None
     analysis_path = os.path.join(run, "analysis.json")
     if os.path.exists(analysis_path):
-        with open(analysis_path) as f:
-            analysis = json.load(f)
+        try:
+            with open(analysis_path) as f:
+                analysis = json.load(f)
+        except (OSError, ValueError) as e:
+            raise InputError("%s: %s" % (analysis_path, e)) from None
         config["weight"] = analysis["run"].get("particle_weight_N", config["weight"])
     else:
         notes.append("No analysis.json: the plots and the key numbers need `cylpack analyze`.")
@@ -417,8 +454,11 @@ def main(argv):
                    "`cylpack report` again")
         warn(message)
         notes.append(message)
-    pictures = render_bed.render(run, out, config["widths"], config["weight"],
-                                 povray=povray or "", log=print)
+    try:
+        pictures = render_bed.render(run, out, config["widths"], config["weight"],
+                                     povray=povray or "", log=print)
+    except (FileNotFoundError, ValueError) as e:  # render_bed's readers name the file and line
+        raise InputError(str(e)) from None
     seconds = time.monotonic() - start
     write_index(out, run, analysis, plots, pictures, notes, seconds)
     print("wrote %s in %.1f s" % (os.path.join(out, "index.html"), seconds))

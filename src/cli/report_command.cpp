@@ -211,6 +211,8 @@ int make_report(const fs::path& run, const ReportSettings& settings, std::ostrea
     err.flush();
     std::fflush(nullptr);
     const int status = std::system(command.c_str());
+    // 2: a file of the run that report.py cannot read, named on stderr in one line by the script.
+    if (status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 2) return 2;
     if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         err << "cylpack report: " << (*tools / "report.py").string() << " failed (status "
             << (status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1) << ")\n";
