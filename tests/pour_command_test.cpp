@@ -235,6 +235,45 @@ TEST(PourCommand, ParticlesThatDoNotFitAreRefused) {
     EXPECT_NE(read_file(log).find("of 150 particles"), std::string::npos) << read_file(log);
 }
 
+// A count whose memory is more than the machine has: refused before anything is allocated,
+// naming the key and both numbers (the estimate and MemAvailable), in the message and in
+// log.txt, exit 2. 10^9 particles need terabytes at any estimate; the box is large enough for
+// them, so that the check that they fit passes.
+TEST(PourCommand, CountBeyondTheAvailableMemoryIsRefusedWithBothNumbers) {
+    const auto directory = fresh_directory("too_many");
+    const auto log = directory.string() + ".out";
+    EXPECT_EQ(run("--set particles.count=1000000000 --set box.width_x=20 --set box.width_y=20 "
+                  "--set box.height=10 --out " + directory.string(),
+                  log),
+              2);
+    const std::string text = read_file(log);
+    EXPECT_NE(text.find("particles.count = 1000000000 needs about"), std::string::npos) << text;
+    EXPECT_NE(text.find("GB available (MemAvailable in /proc/meminfo)"), std::string::npos) << text;
+    EXPECT_NE(read_file(directory / "log.txt").find("needs about"), std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(directory / "packing.csv"));
+}
+
+// Memory that runs out all the same (the estimate is a lower one, and other processes take
+// memory too): simulated with an address-space limit (ulimit -v, 150 MB) under which the
+// particle arrays of 3 x 10^6 cylinders cannot be allocated while the estimate, against the
+// machine's MemAvailable, lets them through. A clear line on stderr and in log.txt, exit 1,
+// instead of an abort with a bare std::bad_alloc.
+TEST(PourCommand, OutOfMemoryIsALineInTheLogAndExitOne) {
+    const auto directory = fresh_directory("out_of_memory");
+    const auto log = directory.string() + ".out";
+    const std::string command = "ulimit -v 150000; " + std::string(CYLPACK_BINARY) +
+                                " pour --set particles.count=3000000 --set box.width_x=2 "
+                                "--set box.width_y=2 --set box.height=2 --threads 1 --out " +
+                                directory.string() + " > " + log + " 2>&1";
+    const int status = std::system(("sh -c '" + command + "'").c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << read_file(log);
+    EXPECT_EQ(WEXITSTATUS(status), 1) << read_file(log);
+    const std::string message = "out of memory (std::bad_alloc) with particles.count = 3000000";
+    EXPECT_NE(read_file(log).find(message), std::string::npos) << read_file(log);
+    EXPECT_NE(read_file(directory / "log.txt").find(message), std::string::npos);
+    EXPECT_EQ(read_file(log).find("terminate called"), std::string::npos) << read_file(log);
+}
+
 // Two pours into one --out at once: the second is refused (exit 2, naming the directory) while
 // the first goes on, and leaves the first one's files alone. The independent truth is the first
 // pour itself: still running when the second has been refused (waitpid), and its config.toml

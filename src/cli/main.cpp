@@ -1,6 +1,8 @@
 // Entry point of the cylpack command: parses the command line and runs one subcommand.
 #include <CLI/CLI.hpp>
 
+#include <iostream>
+#include <new>
 #include <string>
 
 #include "cli/commands.hpp"
@@ -26,6 +28,10 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& error) {
         // CLI11 prints the message (or the help); every usage error exits with 2 (DESIGN.md).
         return app.exit(error) == 0 ? 0 : 2;
+    } catch (const std::bad_alloc&) {
+        // A command that ran out of memory fails as a run (1), with a line instead of an abort.
+        std::cerr << "cylpack: out of memory (std::bad_alloc); the command stopped\n";
+        return 1;
     }
     return exit_code;
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -40,6 +41,36 @@ struct PourOptions {
     bool no_analysis = false;
     bool force = false;  // replace the run in --out: remove the files cylpack wrote there first
 };
+
+// Bytes a pour of `count` particles needs at the least, estimated before anything is allocated
+// so that a run too large for the machine is refused with the numbers instead of ending in a
+// bare std::bad_alloc. A lower estimate on purpose (a run it refuses cannot fit; one it lets
+// through may still run short): per particle 1 KiB, which is the structure-of-arrays state
+// (about 40 doubles: position, velocity, angular momentum and velocity, quaternion, axis,
+// force, torque, inertia, radius, length), the cell grid's per-particle arrays (about 10
+// words) and the packing.csv row built in memory (16 numbers of up to 24 characters); per
+// expected contact two PairContacts (this step's list and the previous one, which carries the
+// tangential history) and 400 bytes of the contacts.csv row built in memory, with 5 contacts
+// per particle, a mean coordination number of 10 (the densest settled beds of the paper's
+// Fig. 9 reach about 10) counted once per pair.
+constexpr double memory_per_particle = 1024.0;                   // bytes
+constexpr double expected_contacts_per_particle = 5.0;           // pairs, CN / 2
+constexpr double memory_per_contact = 2.0 * sizeof(PairContact) + 400.0;  // bytes
+double estimated_pour_memory(std::int64_t count) {
+    return static_cast<double>(count) *
+           (memory_per_particle + expected_contacts_per_particle * memory_per_contact);
+}
+
+// MemAvailable of /proc/meminfo in bytes; nothing where it cannot be read (not Linux).
+std::optional<double> available_memory() {
+    std::ifstream meminfo("/proc/meminfo");
+    for (std::string key; meminfo >> key;) {
+        double kibibytes = 0.0;
+        if (key == "MemAvailable:" && meminfo >> kibibytes) return kibibytes * 1024.0;
+        meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    }
+    return std::nullopt;
+}
 
 // Each line of text into the run log.
 void log_lines(io::RunLog& log, const std::string& text) {
@@ -335,6 +366,23 @@ int run_pour(const PourOptions& options) {
         if (description.time_step.warning)
             log.line("warning: the time step is above the recommended one; results may be inaccurate");
 
+        const double needed = estimated_pour_memory(config.particles.count);
+        if (const std::optional<double> available = available_memory();
+            available && needed > *available) {
+            log.line(format("cylpack pour: %s: particles.count = %lld needs about %.3g GB of "
+                            "memory (at least %.0f bytes a particle with its expected contacts), "
+                            "more than the %.3g GB available (MemAvailable in /proc/meminfo); "
+                            "lower particles.count",
+                            config_origin("particles.count",
+                                          resumed ? (directory / "config.toml").string()
+                                                  : options.case_file,
+                                          overrides)
+                                .c_str(),
+                            static_cast<long long>(config.particles.count), needed / 1e9,
+                            estimated_pour_memory(1), *available / 1e9));
+            return exit_input_error;
+        }
+
         Simulation simulation(simulation_settings(config, description.time_step));
         description.threads = simulation.thread_count();
         // The analysis and report at the end keep to the same threads (OpenMP's default team).
@@ -523,6 +571,16 @@ int run_pour(const PourOptions& options) {
             analyse_and_report(directory, config, options, log);
         }
         return status;
+    } catch (const std::bad_alloc&) {
+        // The log of the run says why it stopped too; it is opened anew, as the RunLog went
+        // with the scope that threw.
+        const std::string message =
+            "cylpack pour: out of memory (std::bad_alloc) with particles.count = " +
+            std::to_string(config.particles.count) +
+            ": the run stopped; lower particles.count or free memory";
+        std::cerr << message << "\n";
+        std::ofstream(directory / "log.txt", std::ios::app) << message << "\n";
+        return exit_run_failed;
     } catch (const std::exception& e) {
         std::cerr << "cylpack pour: " << e.what() << "\n";
         return 1;
