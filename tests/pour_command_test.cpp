@@ -274,6 +274,57 @@ TEST(PourCommand, OutOfMemoryIsALineInTheLogAndExitOne) {
     EXPECT_EQ(read_file(log).find("terminate called"), std::string::npos) << read_file(log);
 }
 
+// The names of the files in directory (not recursive), sorted.
+std::vector<std::string> file_names(const std::filesystem::path& directory) {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(directory))
+        names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// A disk that fills up during the analysis at the end of a pour, simulated without root: the
+// analysis writes each file through "<name>.tmp", and rdf_local.csv.tmp is made beforehand a
+// symbolic link to /dev/full, where every write fails with ENOSPC ("No space left on device"),
+// while the files before it (density_profile.csv, rdf.csv) are written. The pour exits 1 (a part
+// it was asked to do failed), says what failed on stderr and in summary.json, and leaves none
+// of the analysis (no analysis.json, no curve written before the failure) and no .tmp file;
+// the run's own files are complete.
+TEST(PourCommand, DiskFullDuringTheAnalysisFailsThePourAndLeavesNothingPartial) {
+    const auto directory = fresh_directory("disk_full_analysis");
+    std::filesystem::create_directories(directory);
+    std::filesystem::create_symlink("/dev/full", directory / "rdf_local.csv.tmp");
+    const auto log = directory.string() + ".out";
+    EXPECT_EQ(run("--set particles.count=60 --set box.width_x=0.035 --set box.width_y=0.035 "
+                  "--set box.height=0.3 --set run.max_time=0.5 --set output.vtk_frames=false "
+                  "--threads 1 --no-report --out " + directory.string(),
+                  log),
+              1)
+        << read_file(log);
+    const std::string text = read_file(log);
+    const std::string failure = "the analysis failed: cannot write " +
+                                (directory / "rdf_local.csv.tmp").string() +
+                                ": No space left on device";
+    EXPECT_NE(text.find("cylpack pour: " + failure), std::string::npos) << text;
+    EXPECT_EQ(text.find("cylpack report:"), std::string::npos) << text;
+    const auto summary = nlohmann::json::parse(read_file(directory / "summary.json"));
+    EXPECT_EQ(summary.value("analysis_error", ""), failure);
+    EXPECT_EQ(summary["particle_count"], 60);
+    const std::vector<std::string> names = file_names(directory);
+    for (const std::string& name : names) {
+        EXPECT_FALSE(name.ends_with(".tmp")) << name;
+        EXPECT_NE(name, "analysis.json");
+        EXPECT_NE(name, "density_profile.csv");
+        EXPECT_NE(name, "rdf.csv");
+        EXPECT_NE(name, "rdf_local.csv");
+    }
+    EXPECT_TRUE(std::filesystem::exists(directory / "packing.csv"));
+    std::size_t rows = 0;
+    std::istringstream packing(read_file(directory / "packing.csv"));
+    for (std::string line; std::getline(packing, line);) ++rows;
+    EXPECT_EQ(rows, 61u);
+}
+
 // Two pours into one --out at once: the second is refused (exit 2, naming the directory) while
 // the first goes on, and leaves the first one's files alone. The independent truth is the first
 // pour itself: still running when the second has been refused (waitpid), and its config.toml

@@ -69,6 +69,22 @@ def read_columns(path):
     return columns
 
 
+def write_atomic(path, write):
+    """write(file) into path + ".tmp", then renamed to path: a write that fails (a full disk)
+    removes the .tmp and leaves nothing partial under the final name."""
+    temporary = path + ".tmp"
+    try:
+        with open(temporary, "wb") as f:
+            write(f)
+        os.replace(temporary, path)
+    except BaseException:
+        try:
+            os.remove(temporary)
+        except OSError:
+            pass
+        raise
+
+
 def read_config(run):
     """The few config values the report needs, with the paper's defaults where absent."""
     values = {"box": {"width_x": 0.2, "width_y": 0.2}, "particles": {
@@ -102,7 +118,8 @@ class Plotter:
         fig.text(0.5, 0.01, caption, ha="center", va="bottom", fontsize=7.5, wrap=True)
         fig.tight_layout(rect=(0, 0.07, 1, 1))
         for ext in ("png", "svg"):
-            fig.savefig(os.path.join(self.out, name + "." + ext), dpi=110)
+            write_atomic(os.path.join(self.out, name + "." + ext),
+                         lambda f: fig.savefig(f, format=ext, dpi=110))
         self.plt.close(fig)
         self.plots.append({"name": name, "title": title, "caption": caption,
                            "png": name + ".png", "svg": name + ".svg"})
@@ -387,9 +404,7 @@ margin: 0 6px; vertical-align: middle; } .legend .what { color: #555; }
         parts.append('<li><a href="../%s">%s</a></li>\n' % (name, name))
     parts.append("</ul>\n</body></html>\n")
     path = os.path.join(out, "index.html")
-    with open(path + ".tmp", "w") as f:
-        f.write("".join(parts))
-    os.replace(path + ".tmp", path)
+    write_atomic(path, lambda f: f.write("".join(parts).encode("utf-8")))
 
 
 def main(argv):
@@ -400,6 +415,10 @@ def main(argv):
     except InputError as e:
         print("cylpack report: %s" % e, file=sys.stderr)
         return 2
+    except OSError as e:  # a file that cannot be written: a full disk, a read-only folder
+        print("cylpack report: cannot write %s: %s" % (e.filename or "the report", e.strerror or e),
+              file=sys.stderr)
+        return 1
 
 
 def make_report(argv):

@@ -72,8 +72,10 @@ int run_analyze(AnalyzeArguments arguments) {
     try {
         written = analysis::write_analysis(run.directory, result);
     } catch (const std::exception& e) {
+        // A file that cannot be written (a full disk) fails the run, not its input; none of the
+        // analysis is left (write_analysis).
         std::cerr << "cylpack analyze: " << e.what() << '\n';
-        return 2;
+        return 1;
     }
     const auto end = std::chrono::steady_clock::now();
     const auto seconds = [](auto a, auto b) {

@@ -31,18 +31,19 @@ void add_report_command(CLI::App& app, int& exit_code);
 
 // For `cylpack pour` (src/cli/report_command.cpp): the analysis of a run directory when
 // analysis.json is missing or older than the run's files (or always, with force). status 0:
-// current or written; 2: the run cannot be read; 3: it cannot be analysed (a bed too low for
-// the default slab), reason says why.
+// current or written; 1: a file cannot be written (a full disk; none of the analysis is left);
+// 2: the run cannot be read; 3: it cannot be analysed (a bed too low for the default slab).
+// reason says why; messages to err begin with command.
 struct AnalysisOutcome {
     int status = 0;
     std::string reason;
 };
 AnalysisOutcome ensure_analysis(const std::filesystem::path& run, bool force, std::ostream& out,
-                                std::ostream& err);
+                                std::ostream& err, std::string_view command = "cylpack report");
 
 // The analysis as needed, then tools/report.py into run/report/. Returns the exit status of
 // `cylpack report`: 0 written (a missing matplotlib, povray or analysis only warns), 1 the
-// report script failed or cannot be found, 2 the run cannot be read.
+// report script failed or cannot be found or a file cannot be written, 2 the run cannot be read.
 struct ReportSettings {
     bool render = true;              // false: POV-Ray scenes without renders
     bool analyse = true;             // false: report on what analysis files there are

@@ -79,19 +79,33 @@ void log_lines(io::RunLog& log, const std::string& text) {
 }
 
 // The analysis and report at the end of a run (output.analysis, output.report, --no-report,
-// --no-analysis). The run's files are written before this, and what goes wrong here is a
-// warning in the log: it never changes the pour's exit status.
-void analyse_and_report(const std::filesystem::path& directory, const Config& config,
-                        const PourOptions& options, io::RunLog& log) {
+// --no-analysis). The run's files are written before this. A part that was asked for and
+// failed (a file that cannot be written, the report script failing) is returned, "" when none,
+// with what failed: the pour then exits 1. A bed too low for the analysis's slab, or a missing
+// matplotlib or povray, is a warning in the log only.
+struct PostprocessingFailure {
+    std::string analysis;  // why the analysis failed, "" when it did not
+    std::string report;    // why the report failed, "" when it did not
+};
+PostprocessingFailure analyse_and_report(const std::filesystem::path& directory,
+                                         const Config& config, const PourOptions& options,
+                                         io::RunLog& log) {
+    PostprocessingFailure failure;
+    bool analysed = false;
     const bool report = config.output.report && !options.no_report && !options.no_analysis;
     const bool analysis = (config.output.analysis || report) && !options.no_analysis;
-    if (!analysis) return;
+    if (!analysis) return failure;
     try {
         std::ostringstream out, err;
-        const AnalysisOutcome outcome = ensure_analysis(directory, true, out, err);
+        const AnalysisOutcome outcome = ensure_analysis(directory, true, out, err, "cylpack pour");
         log_lines(log, out.str() + err.str());
-        if (outcome.status != 0) log.line("warning: no analysis: " + outcome.reason);
-        if (!report) return;
+        analysed = true;
+        if (outcome.status == 3) log.line("warning: no analysis: " + outcome.reason);
+        if (outcome.status == 1 || outcome.status == 2) {
+            failure.analysis = outcome.reason;
+            return failure;  // the report of a failed analysis would fail the same way
+        }
+        if (!report) return failure;
         log.line("report: into " + (directory / "report").string() + " (--no-report skips it)");
         ReportSettings settings;
         settings.analyse = false;
@@ -100,16 +114,17 @@ void analyse_and_report(const std::filesystem::path& directory, const Config& co
         std::ostringstream report_out, report_err;
         const int status = make_report(directory, settings, report_out, report_err);
         log_lines(log, report_out.str() + report_err.str());
-        if (status == 0)
+        if (status == 0) {
             log.line("report: " + (directory / "report" / "index.html").string());
-        else
-            log.line("warning: the report failed (status " + std::to_string(status) +
-                     "); the run's files are complete, run `cylpack report " + directory.string() +
-                     "` again");
+        } else {
+            failure.report = "the report failed (status " + std::to_string(status) +
+                             "); run `cylpack report " + directory.string() + "` again";
+        }
     } catch (const std::exception& e) {
-        log.line(std::string("warning: the analysis or report failed: ") + e.what() +
-                 "; the run's files are complete");
+        (analysed ? failure.report : failure.analysis) =
+            std::string(analysed ? "the report failed: " : "the analysis failed: ") + e.what();
     }
+    return failure;
 }
 
 // The keys --set may change on --resume: they limit or pace the run but do not enter the
@@ -568,7 +583,22 @@ int run_pour(const PourOptions& options) {
                             summary.max_overlap,
                             summary.max_overlap / config.particles.equivalent_diameter,
                             io::crude_solid_fraction(simulation)));
-            analyse_and_report(directory, config, options, log);
+            const PostprocessingFailure failed = analyse_and_report(directory, config, options, log);
+            if (!failed.analysis.empty() || !failed.report.empty()) {
+                // summary.json says what failed, beside the run that did not.
+                description.analysis_error = failed.analysis;
+                description.report_error = failed.report;
+                log.line("cylpack pour: the run's files are complete, but " +
+                         (failed.analysis.empty() ? failed.report : failed.analysis));
+                try {
+                    io::write_file_atomic(directory / "summary.json",
+                                          io::summary_json(summary, description, simulation));
+                } catch (const std::runtime_error& e) {
+                    log.line(std::string("cylpack pour: summary.json does not record it: ") +
+                             e.what());
+                }
+                return exit_run_failed;
+            }
         }
         return status;
     } catch (const std::bad_alloc&) {

@@ -41,8 +41,8 @@ what to install, makes the rest (scenes without renders, pictures without plots)
 The scripts are found in $CYLPACK_TOOLS_DIR, next to the executable (../share/cylpack/tools,
 tools/, ../tools) or in the source tree it was built from; the interpreter is $CYLPACK_PYTHON,
 else the first of /usr/bin/python3 and python3 on the PATH that imports matplotlib.
-Exit status: 0 report written (warnings on stderr), 1 the report script failed, 2 the run cannot
-be read.
+Exit status: 0 report written (warnings on stderr), 1 the report script failed or a file could
+not be written (the analysis's files are then all or none), 2 the run cannot be read.
 )";
 
 std::string shell_quote(const std::string& text) {
@@ -136,7 +136,8 @@ bool older_than(const fs::path& file, const fs::path& other) {
 }  // namespace
 
 AnalysisOutcome ensure_analysis(const fs::path& run, bool force, std::ostream& out,
-                                std::ostream& err) {
+                                std::ostream& err, std::string_view command) {
+    const std::string prefix = std::string(command) + ": ";
     const fs::path json = run / "analysis.json";
     const bool current = fs::exists(json) && fs::exists(run / "particle_measures.csv") &&
                          !older_than(json, run / "packing.csv") &&
@@ -146,12 +147,21 @@ AnalysisOutcome ensure_analysis(const fs::path& run, bool force, std::ostream& o
     try {
         data = io::read_run(run);
     } catch (const io::RunReadError& e) {
-        for (const auto& problem : e.problems()) err << "cylpack report: " << problem << '\n';
+        for (const auto& problem : e.problems()) err << prefix << problem << '\n';
         return {2, "the run cannot be read"};
     }
     try {
         const analysis::RunAnalysis result = analysis::analyze_run(data);
-        const std::vector<std::string> written = analysis::write_analysis(run, result);
+        std::vector<std::string> written;
+        try {
+            written = analysis::write_analysis(run, result);
+        } catch (const std::runtime_error& e) {
+            // A file that cannot be written (a full disk): write_analysis has left none of
+            // this analysis behind.
+            const std::string reason = std::string("the analysis failed: ") + e.what();
+            err << prefix << reason << '\n';
+            return {1, reason};
+        }
         out << "cylpack analyze: " << run.string() << '\n'
             << analysis::analysis_summary(result) << "  wrote " << written.size() << " files\n";
     } catch (const std::invalid_argument& e) {
@@ -160,10 +170,10 @@ AnalysisOutcome ensure_analysis(const fs::path& run, bool force, std::ostream& o
         fs::remove(json, ignored);
         fs::remove(run / "particle_measures.csv", ignored);
         const std::string reason = std::string("cannot analyse: ") + e.what();
-        err << "cylpack report: warning: " << run.string() << ": " << reason << '\n';
+        err << prefix << "warning: " << run.string() << ": " << reason << '\n';
         return {3, reason};
     } catch (const std::exception& e) {
-        err << "cylpack report: " << e.what() << '\n';
+        err << prefix << e.what() << '\n';
         return {2, e.what()};
     }
     return {0, ""};
@@ -178,7 +188,7 @@ int make_report(const fs::path& run, const ReportSettings& settings, std::ostrea
     std::vector<std::string> notes = settings.notes;
     if (settings.analyse) {
         const AnalysisOutcome analysis = ensure_analysis(run, settings.reanalyze, out, err);
-        if (analysis.status == 2) return 2;
+        if (analysis.status == 1 || analysis.status == 2) return analysis.status;
         if (analysis.status == 3)
             notes.push_back("The analysis could not be made: " + analysis.reason);
     }

@@ -1,10 +1,13 @@
 // The files of a run directory (run_output.hpp).
 #include "io/run_output.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -34,16 +37,35 @@ void append_numbers(std::string& out, std::initializer_list<double> values) {
 }  // namespace
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view text) {
-    const std::filesystem::path temporary = path.string() + ".tmp";
-    {
-        std::ofstream stream(temporary, std::ios::binary | std::ios::trunc);
-        stream.write(text.data(), static_cast<std::streamsize>(text.size()));
-        if (!stream.flush()) throw std::runtime_error("cannot write " + temporary.string());
+    const std::string temporary = path.string() + ".tmp";
+    // A write that fails (a full disk: ENOSPC) removes its temporary file, so that neither a
+    // partial file under the final name nor a .tmp is left behind.
+    const auto fail = [&temporary](const std::string& what, int error) {
+        ::unlink(temporary.c_str());
+        throw std::runtime_error(what + " " + temporary + ": " + std::strerror(error));
+    };
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) fail("cannot create", errno);
+    std::size_t written = 0;
+    while (written < text.size()) {
+        const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int error = n < 0 ? errno : ENOSPC;
+            ::close(fd);
+            fail("cannot write", error);
+        }
+        written += static_cast<std::size_t>(n);
     }
+    // close() reports what a delayed write could not store (NFS, some full file systems).
+    if (::close(fd) != 0) fail("cannot write", errno);
     std::error_code error;
     std::filesystem::rename(temporary, path, error);
-    if (error) throw std::runtime_error("cannot rename " + temporary.string() + " to " +
-                                        path.string() + ": " + error.message());
+    if (error) {
+        ::unlink(temporary.c_str());
+        throw std::runtime_error("cannot rename " + temporary + " to " + path.string() + ": " +
+                                 error.message());
+    }
 }
 
 std::string packing_csv(const Simulation& s) {
@@ -142,6 +164,8 @@ std::string summary_json(const RunSummary& summary, const RunDescription& d,
     nlohmann::ordered_json j;
     j["settle_reason"] = d.error.empty() ? stop_reason_name(summary.reason) : "error";
     if (!d.error.empty()) j["error"] = d.error;
+    if (!d.analysis_error.empty()) j["analysis_error"] = d.analysis_error;
+    if (!d.report_error.empty()) j["report_error"] = d.report_error;
     j["settle_criterion"] = s.settling_criterion();
     j["windowed_kinetic_energy_per_particle_relative_to_m_g_dp"] =
         s.windowed_relative_kinetic_energy();

@@ -22,7 +22,8 @@ inline constexpr std::string_view contacts_header =
 inline constexpr std::string_view floor_wall_name = "floor";
 
 // Writes text to path through "<path>.tmp" and a rename, so a reader never sees half a file.
-// Throws std::runtime_error naming the path.
+// Throws std::runtime_error naming the file and the system's reason (e.g. "No space left on
+// device"); a failed write removes the .tmp and leaves path as it was.
 void write_file_atomic(const std::filesystem::path& path, std::string_view text);
 
 // One row per particle in id order; state numbers as %.17g (exact round trip); w is the world
@@ -54,6 +55,8 @@ struct RunDescription {
     double equivalent_diameter = 0.0;    // d_p, m
     int threads = 1;
     std::string error;                   // a SimulationError's message, empty when none
+    // What failed of the analysis and the report at the end of the pour, empty when nothing.
+    std::string analysis_error, report_error;
     // A resumed run: the step it continued from, and the wall time of its earlier sessions (s;
     // NaN where the checkpoint did not record it, version 1). Zero for a fresh run.
     std::int64_t resumed_at_step = 0;
