@@ -325,6 +325,37 @@ TEST(PourCommand, DiskFullDuringTheAnalysisFailsThePourAndLeavesNothingPartial) 
     EXPECT_EQ(rows, 61u);
 }
 
+// A disk full when the pour writes checkpoint.bin and when it writes contacts.csv, simulated
+// without root as above: "<name>.tmp" is made beforehand a symbolic link to /dev/full, where
+// every write fails with ENOSPC. Each pour exits 1 naming the file and the reason, and leaves
+// no .tmp behind (they were left, 0 bytes or partial); a contacts.csv that could not be written
+// is not there under its final name, and neither is the summary.json that would count it.
+TEST(PourCommand, DiskFullLeavesNoTemporaryCheckpointOrContacts) {
+    for (const std::string name : {"checkpoint.bin", "contacts.csv"}) {
+        const auto directory = fresh_directory("disk_full_" + name);
+        std::filesystem::create_directories(directory);
+        std::filesystem::create_symlink("/dev/full", directory / (name + ".tmp"));
+        const auto log = directory.string() + ".out";
+        EXPECT_EQ(run("--set particles.count=30 --set box.width_x=0.05 --set box.width_y=0.05 "
+                      "--set box.height=0.1 --set run.max_steps=200 --threads 1 --no-analysis "
+                      "--out " + directory.string(),
+                      log),
+                  1)
+            << read_file(log);
+        const std::string text = read_file(log);
+        EXPECT_NE(text.find("cannot write " + (directory / (name + ".tmp")).string() +
+                            ": No space left on device"),
+                  std::string::npos)
+            << text;
+        for (const std::string& file : file_names(directory))
+            EXPECT_FALSE(file.ends_with(".tmp")) << name << ": " << file;
+        if (name == "contacts.csv") {
+            EXPECT_FALSE(std::filesystem::exists(directory / "contacts.csv"));
+            EXPECT_FALSE(std::filesystem::exists(directory / "summary.json"));
+        }
+    }
+}
+
 // Two pours into one --out at once: the second is refused (exit 2, naming the directory) while
 // the first goes on, and leaves the first one's files alone. The independent truth is the first
 // pour itself: still running when the second has been refused (waitpid), and its config.toml

@@ -358,26 +358,36 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& source_na
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
     const std::string bytes = serialize_checkpoint(checkpoint);
     const std::string temporary = path.string() + ".tmp";
-    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw std::runtime_error("cannot create " + temporary + ": " + std::strerror(errno));
-    std::size_t written = 0;
-    while (written < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            const int error = errno;
-            ::close(fd);
-            throw std::runtime_error("cannot write " + temporary + ": " + std::strerror(error));
+    // A write that fails (a full disk: ENOSPC) removes its temporary file, so that no
+    // checkpoint.bin.tmp is left behind; the checkpoint under the final name keeps the last
+    // good state.
+    try {
+        const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (fd < 0)
+            throw std::runtime_error("cannot create " + temporary + ": " + std::strerror(errno));
+        std::size_t written = 0;
+        while (written < bytes.size()) {
+            const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+            if (n < 0) {
+                if (errno == EINTR) continue;
+                const int error = errno;
+                ::close(fd);
+                throw std::runtime_error("cannot write " + temporary + ": " +
+                                         std::strerror(error));
+            }
+            written += static_cast<std::size_t>(n);
         }
-        written += static_cast<std::size_t>(n);
+        sync_or_throw(fd, temporary);
+        ::close(fd);
+        std::error_code error;
+        std::filesystem::rename(temporary, path, error);
+        if (error)
+            throw std::runtime_error("cannot rename " + temporary + " to " + path.string() + ": " +
+                                     error.message());
+    } catch (const std::runtime_error&) {
+        ::unlink(temporary.c_str());
+        throw;
     }
-    sync_or_throw(fd, temporary);
-    ::close(fd);
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error)
-        throw std::runtime_error("cannot rename " + temporary + " to " + path.string() + ": " +
-                                 error.message());
     // The rename itself is durable only once the directory is synced.
     const std::filesystem::path parent = path.has_parent_path() ? path.parent_path() : ".";
     const int directory = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);

@@ -66,7 +66,8 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint);
 Checkpoint parse_checkpoint(std::string_view bytes, const std::string& source_name);
 
 // Written through "<path>.tmp", fsync of file and directory, and a rename, so that a crash at
-// any moment leaves either the old checkpoint or the new one, never a torn file.
+// any moment leaves either the old checkpoint or the new one, never a torn file. A write that
+// fails (std::runtime_error naming the file and the reason) removes the .tmp.
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
 Checkpoint read_checkpoint(const std::filesystem::path& path);
 
