@@ -53,8 +53,8 @@ struct PourOptions {
 // tangential history) and 400 bytes of the contacts.csv row built in memory, with 5 contacts
 // per particle, a mean coordination number of 10 (the densest settled beds of the paper's
 // Fig. 9 reach about 10) counted once per pair.
-constexpr double memory_per_particle = 1024.0;                   // bytes
-constexpr double expected_contacts_per_particle = 5.0;           // pairs, CN / 2
+constexpr double memory_per_particle = 1024.0;          // bytes
+constexpr double expected_contacts_per_particle = 5.0;  // pairs, CN / 2
 constexpr double memory_per_contact = 2.0 * sizeof(PairContact) + 400.0;  // bytes
 double estimated_pour_memory(std::int64_t count) {
     return static_cast<double>(count) *
@@ -583,7 +583,8 @@ int run_pour(const PourOptions& options) {
                             summary.max_overlap,
                             summary.max_overlap / config.particles.equivalent_diameter,
                             io::crude_solid_fraction(simulation)));
-            const PostprocessingFailure failed = analyse_and_report(directory, config, options, log);
+            const PostprocessingFailure failed =
+                analyse_and_report(directory, config, options, log);
             if (!failed.analysis.empty() || !failed.report.empty()) {
                 // summary.json says what failed, beside the run that did not.
                 description.analysis_error = failed.analysis;

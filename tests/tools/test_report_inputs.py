@@ -3,8 +3,8 @@
 A damaged contacts.csv (cut in the middle of a row) under an analysis.json that is newer, so that
 the analysis is not made again and tools/report.py reads the damaged file itself: one line naming
 the file, exit 2, no Python traceback. A pour too short for any inter-particle contact
-(run.max_steps=50 in a small box), whose force_profile.csv has only its header: the report is written, the
-force profile an empty plot that says so.
+(run.max_steps=50 in a small box), whose force_profile.csv has only its header: the report is
+written, the force profile an empty plot that says so.
 """
 import os
 import pathlib
