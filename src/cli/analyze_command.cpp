@@ -38,7 +38,8 @@ The slab runs from 2 d_p to H_max - 2 d_p (H_max: top of the highest particle mi
 --slab-bottom/--slab-top say otherwise. Errors (missing files, bad headers, malformed numbers,
 unknown scenario labels, ids out of range) name file, line and column, and a contacts.csv whose
 rows are not the pair_contacts and wall_contacts of RUN/summary.json (a file cut short) names the
-counts expected and found; the exit status is 2.
+counts expected and found; the exit status is 2. A file that cannot be written (a full disk) is
+exit status 1, and none of the analysis's files is left (each goes through a .tmp and a rename).
 )";
 
 struct AnalyzeArguments {
