@@ -306,6 +306,28 @@ TEST_F(AnalyzeCommand, MissingPackingIsAnError) {
     EXPECT_FALSE(fs::exists(dir_ / "analysis.json"));
 }
 
+// A disk that fills up while the analysis is written, simulated without root: its files go
+// through "<name>.tmp", and rdf.csv.tmp is made a symbolic link to /dev/full beforehand, where
+// every write fails with ENOSPC, after density_profile.csv has been written. An analysis from
+// before is there too. Exit 1 (the command failed, its input did not), the file and the reason
+// named, and none of either analysis left (no analysis.json, no curve, no .tmp).
+TEST_F(AnalyzeCommand, DiskFullLeavesNoPartialAnalysis) {
+    ASSERT_EQ(analyze().status, 0);
+    ASSERT_TRUE(fs::exists(dir_ / "analysis.json"));
+    fs::create_symlink("/dev/full", dir_ / "rdf.csv.tmp");
+    const CommandResult run = analyze();
+    EXPECT_EQ(run.status, 1) << run.err;
+    EXPECT_NE(run.err.find("cannot write " + (dir_ / "rdf.csv.tmp").string() +
+                           ": No space left on device"),
+              std::string::npos)
+        << run.err;
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+        const std::string name = entry.path().filename().string();
+        EXPECT_TRUE(name == "config.toml" || name == "packing.csv" || name == "contacts.csv")
+            << name;
+    }
+}
+
 TEST_F(AnalyzeCommand, MalformedNumberNamesLineAndColumn) {
     // Particle 3 is on line 5; y is column 3.
     std::string text = packing_text(lattice_);

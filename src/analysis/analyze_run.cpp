@@ -470,20 +470,21 @@ std::vector<CurveFile> analysis_csv_files(const RunAnalysis& a) {
 std::vector<std::string> write_analysis(const std::filesystem::path& directory,
                                         const RunAnalysis& analysis) {
     // All or nothing: an analysis.json from before goes first, so that it never stands beside
-    // curves of another analysis, and a file that cannot be written (a full disk) takes the
-    // files this call wrote with it.
+    // curves of another analysis, and a file that cannot be written (a full disk) takes every
+    // curve file with it, this call's and those an earlier analysis left.
     std::error_code ignored;
     std::filesystem::remove(directory / "analysis.json", ignored);
+    const std::vector<CurveFile> files = analysis_csv_files(analysis);
     std::vector<std::string> written;
     try {
-        for (const CurveFile& file : analysis_csv_files(analysis)) {
+        for (const CurveFile& file : files) {
             io::write_file_atomic(directory / file.name, file.text);
             written.push_back(file.name);
         }
         // Last, so that a complete analysis.json means complete curves beside it.
         io::write_file_atomic(directory / "analysis.json", analysis_json(analysis).dump(2) + "\n");
     } catch (const std::runtime_error&) {
-        for (const std::string& name : written) std::filesystem::remove(directory / name, ignored);
+        for (const CurveFile& file : files) std::filesystem::remove(directory / file.name, ignored);
         throw;
     }
     written.push_back("analysis.json");

@@ -118,7 +118,7 @@ std::vector<CurveFile> analysis_csv_files(const RunAnalysis& analysis);
 
 // Writes analysis.json and every curve file into the run directory, each atomically; returns
 // the names written. All or nothing: an earlier analysis.json is removed first, and when a file
-// cannot be written (std::runtime_error naming it) the files this call wrote are removed.
+// cannot be written (std::runtime_error naming it) every curve file is removed.
 std::vector<std::string> write_analysis(const std::filesystem::path& directory,
                                         const RunAnalysis& analysis);
 
