@@ -255,20 +255,20 @@ TEST(PourCommand, CountBeyondTheAvailableMemoryIsRefusedWithBothNumbers) {
 
 // Memory that runs out all the same (the estimate is a lower one, and other processes take
 // memory too): simulated with an address-space limit (ulimit -v, 150 MB) under which the
-// particle arrays of 3 x 10^6 cylinders cannot be allocated while the estimate, against the
+// particle arrays of 10^6 cylinders cannot be allocated while the estimate (3.7 GB), against the
 // machine's MemAvailable, lets them through. A clear line on stderr and in log.txt, exit 1,
 // instead of an abort with a bare std::bad_alloc.
 TEST(PourCommand, OutOfMemoryIsALineInTheLogAndExitOne) {
     const auto directory = fresh_directory("out_of_memory");
     const auto log = directory.string() + ".out";
     const std::string command = "ulimit -v 150000; " + std::string(CYLPACK_BINARY) +
-                                " pour --set particles.count=3000000 --set box.width_x=2 "
+                                " pour --set particles.count=1000000 --set box.width_x=2 "
                                 "--set box.width_y=2 --set box.height=2 --threads 1 --out " +
                                 directory.string() + " > " + log + " 2>&1";
     const int status = std::system(("sh -c '" + command + "'").c_str());
     ASSERT_TRUE(WIFEXITED(status)) << read_file(log);
     EXPECT_EQ(WEXITSTATUS(status), 1) << read_file(log);
-    const std::string message = "out of memory (std::bad_alloc) with particles.count = 3000000";
+    const std::string message = "out of memory (std::bad_alloc) with particles.count = 1000000";
     EXPECT_NE(read_file(log).find(message), std::string::npos) << read_file(log);
     EXPECT_NE(read_file(directory / "log.txt").find(message), std::string::npos);
     EXPECT_EQ(read_file(log).find("terminate called"), std::string::npos) << read_file(log);

@@ -50,11 +50,11 @@ struct PourOptions {
 // force, torque, inertia, radius, length), the cell grid's per-particle arrays (about 10
 // words) and the packing.csv row built in memory (16 numbers of up to 24 characters); per
 // expected contact two PairContacts (this step's list and the previous one, which carries the
-// tangential history) and 400 bytes of the contacts.csv row built in memory, with 5 contacts
-// per particle, a mean coordination number of 10 (the densest settled beds of the paper's
-// Fig. 9 reach about 10) counted once per pair.
+// tangential history) and 400 bytes of the contacts.csv row built in memory, with 3 contacts
+// per particle: a mean coordination number of 6, counted once per pair (the regression
+// packing of 300 cylinders at L/D = 1 settles at a mean of 5.94, CHANGELOG.md).
 constexpr double memory_per_particle = 1024.0;          // bytes
-constexpr double expected_contacts_per_particle = 5.0;  // pairs, CN / 2
+constexpr double expected_contacts_per_particle = 3.0;  // pairs, CN / 2
 constexpr double memory_per_contact = 2.0 * sizeof(PairContact) + 400.0;  // bytes
 double estimated_pour_memory(std::int64_t count) {
     return static_cast<double>(count) *
@@ -80,8 +80,8 @@ void log_lines(io::RunLog& log, const std::string& text) {
 
 // The analysis and report at the end of a run (output.analysis, output.report, --no-report,
 // --no-analysis). The run's files are written before this. A part that was asked for and
-// failed (a file that cannot be written, the report script failing) is returned, "" when none,
-// with what failed: the pour then exits 1. A bed too low for the analysis's slab, or a missing
+// failed (a file that cannot be written, the report script failing or not found) is returned
+// with what failed (both fields empty when none did): the pour then exits 1. A bed too low for the analysis's slab, or a missing
 // matplotlib or povray, is a warning in the log only.
 struct PostprocessingFailure {
     std::string analysis;  // why the analysis failed, "" when it did not
