@@ -263,9 +263,18 @@ def render(run, out, widths, weight, povray=None, log=print):
     for name, view, body, caption, legend in picture_specs(particles, contacts, widths, weight):
         frame = frames[view]
         pov = name + ".pov"
-        with open(os.path.join(out, pov), "w") as f:
-            f.write(scene_header(view, frame))
-            f.write(body)
+        # Through a .tmp and a rename, so that a full disk leaves no partial scene (report.py's
+        # write_atomic, which imports this file).
+        path = os.path.join(out, pov)
+        try:
+            with open(path + ".tmp", "w") as f:
+                f.write(scene_header(view, frame))
+                f.write(body)
+            os.replace(path + ".tmp", path)
+        except OSError as e:  # an error at close names no file: name the one it was
+            if os.path.exists(path + ".tmp"):
+                os.remove(path + ".tmp")
+            raise OSError(e.errno, e.strerror, path + ".tmp") from None
         picture = {"name": name, "png": None, "pov": pov, "caption": caption, "legend": legend,
                    "seconds": 0.0, "note": None}
         if not body:

@@ -77,11 +77,13 @@ def write_atomic(path, write):
         with open(temporary, "wb") as f:
             write(f)
         os.replace(temporary, path)
-    except BaseException:
+    except BaseException as e:
         try:
             os.remove(temporary)
         except OSError:
             pass
+        if isinstance(e, OSError):  # an error at close names no file: name the one it was
+            raise OSError(e.errno, e.strerror, temporary) from None
         raise
 
 

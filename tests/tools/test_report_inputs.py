@@ -4,7 +4,8 @@ A damaged contacts.csv (cut in the middle of a row) under an analysis.json that 
 the analysis is not made again and tools/report.py reads the damaged file itself: one line naming
 the file, exit 2, no Python traceback. A pour too short for any inter-particle contact
 (run.max_steps=50 in a small box), whose force_profile.csv has only its header: the report is
-written, the force profile an empty plot that says so.
+written, the force profile an empty plot that says so. A disk that fills up while the report is
+written: one line naming the file, exit 1, and no partial file.
 """
 import os
 import pathlib
@@ -82,6 +83,26 @@ class ReportInputs(unittest.TestCase):
         with open(os.path.join(run, "report", "index.html")) as f:
             self.assertIn("No inter-particle contacts: force_profile.csv has no rows", f.read())
 
+    def test_disk_full_in_the_report_is_one_line_exit_1_and_no_partial_file(self):
+        # A full disk, simulated without root: the report writes each file through "<name>.tmp",
+        # and one of them (a plot, then a POV-Ray scene) is a symbolic link to /dev/full, where
+        # every write fails with ENOSPC. The file is not written, nor left half, nor its .tmp.
+        for name in ("rdf.png", "bed_side.pov"):
+            with self.subTest(name=name):
+                run = self.pour("full_" + name, "--set", "run.max_time=0.5")
+                report = os.path.join(run, "report")
+                os.makedirs(report)
+                os.symlink("/dev/full", os.path.join(report, name + ".tmp"))
+
+                result = cylpack("report", "--no-render", run)
+                self.assertEqual(result.returncode, 1, result.stdout + result.stderr)
+                self.assertNotIn("Traceback", result.stderr)
+                self.assertIn("cylpack report: cannot write %s: No space left on device"
+                              % os.path.join(report, name + ".tmp"), result.stderr)
+                names = os.listdir(report)
+                self.assertFalse([n for n in names if n.endswith(".tmp")], names)
+                self.assertNotIn(name, names)
+                self.assertNotIn("index.html", names)
 
 if __name__ == "__main__":
     unittest.main()
