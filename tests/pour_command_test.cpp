@@ -325,6 +325,37 @@ TEST(PourCommand, DiskFullDuringTheAnalysisFailsThePourAndLeavesNothingPartial) 
     EXPECT_EQ(rows, 61u);
 }
 
+// A disk that fills up while the report at the end of the pour is written, simulated as above
+// with report/bed_side.pov.tmp a symbolic link to /dev/full: the pour exits 1, summary.json's
+// report_error and log.txt say that the report failed, and stderr which file; the analysis,
+// which was written, stays.
+TEST(PourCommand, DiskFullDuringTheReportFailsThePourAndSaysSo) {
+    if (std::system("command -v python3 > /dev/null 2>&1") != 0)
+        GTEST_SKIP() << "no python3: the report is an index of the data, with no scene to write";
+    const auto directory = fresh_directory("disk_full_report");
+    std::filesystem::create_directories(directory / "report");
+    std::filesystem::create_symlink("/dev/full", directory / "report" / "bed_side.pov.tmp");
+    const auto log = directory.string() + ".out";
+    EXPECT_EQ(run("--set particles.count=60 --set box.width_x=0.035 --set box.width_y=0.035 "
+                  "--set box.height=0.3 --set run.max_time=0.5 --set output.vtk_frames=false "
+                  "--threads 1 --out " + directory.string(),
+                  log),
+              1)
+        << read_file(log);
+    const auto summary = nlohmann::json::parse(read_file(directory / "summary.json"));
+    EXPECT_NE(summary.value("report_error", "").find("the report failed"), std::string::npos)
+        << summary.dump(2);
+    EXPECT_FALSE(summary.contains("analysis_error"));
+    // The report script's own line goes to the pour's stderr (report.py writes it there).
+    EXPECT_NE(read_file(log).find("cannot write " +
+                                  (directory / "report" / "bed_side.pov.tmp").string() +
+                                  ": No space left on device"),
+              std::string::npos)
+        << read_file(log);
+    EXPECT_TRUE(std::filesystem::exists(directory / "analysis.json"));
+    EXPECT_FALSE(std::filesystem::exists(directory / "report" / "bed_side.pov.tmp"));
+}
+
 // A disk full when the pour writes checkpoint.bin and when it writes contacts.csv, simulated
 // without root as above: "<name>.tmp" is made beforehand a symbolic link to /dev/full, where
 // every write fails with ENOSPC. Each pour exits 1 naming the file and the reason, and leaves
