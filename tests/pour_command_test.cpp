@@ -235,6 +235,158 @@ TEST(PourCommand, ParticlesThatDoNotFitAreRefused) {
     EXPECT_NE(read_file(log).find("of 150 particles"), std::string::npos) << read_file(log);
 }
 
+// A count whose memory is more than the machine has: refused before anything is allocated,
+// naming the key and both numbers (the estimate and MemAvailable), in the message and in
+// log.txt, exit 2. 10^9 particles need terabytes at any estimate; the box is large enough for
+// them, so that the check that they fit passes.
+TEST(PourCommand, CountBeyondTheAvailableMemoryIsRefusedWithBothNumbers) {
+    const auto directory = fresh_directory("too_many");
+    const auto log = directory.string() + ".out";
+    EXPECT_EQ(run("--set particles.count=1000000000 --set box.width_x=20 --set box.width_y=20 "
+                  "--set box.height=10 --out " + directory.string(),
+                  log),
+              2);
+    const std::string text = read_file(log);
+    EXPECT_NE(text.find("particles.count = 1000000000 needs about"), std::string::npos) << text;
+    EXPECT_NE(text.find("GB available (MemAvailable in /proc/meminfo)"), std::string::npos) << text;
+    EXPECT_NE(read_file(directory / "log.txt").find("needs about"), std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(directory / "packing.csv"));
+}
+
+// Memory that runs out all the same (the estimate is a lower one, and other processes take
+// memory too): simulated with an address-space limit (ulimit -v, 150 MB) under which the
+// particle arrays of 10^6 cylinders cannot be allocated while the estimate (3.7 GB), against the
+// machine's MemAvailable, lets them through. A clear line on stderr and in log.txt, exit 1,
+// instead of an abort with a bare std::bad_alloc.
+TEST(PourCommand, OutOfMemoryIsALineInTheLogAndExitOne) {
+    const auto directory = fresh_directory("out_of_memory");
+    const auto log = directory.string() + ".out";
+    const std::string command = "ulimit -v 150000; " + std::string(CYLPACK_BINARY) +
+                                " pour --set particles.count=1000000 --set box.width_x=2 "
+                                "--set box.width_y=2 --set box.height=2 --threads 1 --out " +
+                                directory.string() + " > " + log + " 2>&1";
+    const int status = std::system(("sh -c '" + command + "'").c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << read_file(log);
+    EXPECT_EQ(WEXITSTATUS(status), 1) << read_file(log);
+    const std::string message = "out of memory (std::bad_alloc) with particles.count = 1000000";
+    EXPECT_NE(read_file(log).find(message), std::string::npos) << read_file(log);
+    EXPECT_NE(read_file(directory / "log.txt").find(message), std::string::npos);
+    EXPECT_EQ(read_file(log).find("terminate called"), std::string::npos) << read_file(log);
+}
+
+// The names of the files in directory (not recursive), sorted.
+std::vector<std::string> file_names(const std::filesystem::path& directory) {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(directory))
+        names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// A disk that fills up during the analysis at the end of a pour, simulated without root: the
+// analysis writes each file through "<name>.tmp", and rdf_local.csv.tmp is made beforehand a
+// symbolic link to /dev/full, where every write fails with ENOSPC ("No space left on device"),
+// while the files before it (density_profile.csv, rdf.csv) are written. The pour exits 1 (a part
+// it was asked to do failed), says what failed on stderr and in summary.json, and leaves none
+// of the analysis (no analysis.json, no curve written before the failure) and no .tmp file;
+// the run's own files are complete.
+TEST(PourCommand, DiskFullDuringTheAnalysisFailsThePourAndLeavesNothingPartial) {
+    const auto directory = fresh_directory("disk_full_analysis");
+    std::filesystem::create_directories(directory);
+    std::filesystem::create_symlink("/dev/full", directory / "rdf_local.csv.tmp");
+    const auto log = directory.string() + ".out";
+    EXPECT_EQ(run("--set particles.count=60 --set box.width_x=0.035 --set box.width_y=0.035 "
+                  "--set box.height=0.3 --set run.max_time=0.5 --set output.vtk_frames=false "
+                  "--threads 1 --no-report --out " + directory.string(),
+                  log),
+              1)
+        << read_file(log);
+    const std::string text = read_file(log);
+    const std::string failure = "the analysis failed: cannot write " +
+                                (directory / "rdf_local.csv.tmp").string() +
+                                ": No space left on device";
+    EXPECT_NE(text.find("cylpack pour: " + failure), std::string::npos) << text;
+    EXPECT_EQ(text.find("cylpack report:"), std::string::npos) << text;
+    const auto summary = nlohmann::json::parse(read_file(directory / "summary.json"));
+    EXPECT_EQ(summary.value("analysis_error", ""), failure);
+    EXPECT_EQ(summary["particle_count"], 60);
+    const std::vector<std::string> names = file_names(directory);
+    for (const std::string& name : names) {
+        EXPECT_FALSE(name.ends_with(".tmp")) << name;
+        EXPECT_NE(name, "analysis.json");
+        EXPECT_NE(name, "density_profile.csv");
+        EXPECT_NE(name, "rdf.csv");
+        EXPECT_NE(name, "rdf_local.csv");
+    }
+    EXPECT_TRUE(std::filesystem::exists(directory / "packing.csv"));
+    std::size_t rows = 0;
+    std::istringstream packing(read_file(directory / "packing.csv"));
+    for (std::string line; std::getline(packing, line);) ++rows;
+    EXPECT_EQ(rows, 61u);
+}
+
+// A disk that fills up while the report at the end of the pour is written, simulated as above
+// with report/bed_side.pov.tmp a symbolic link to /dev/full: the pour exits 1, summary.json's
+// report_error and log.txt say that the report failed, and stderr which file; the analysis,
+// which was written, stays.
+TEST(PourCommand, DiskFullDuringTheReportFailsThePourAndSaysSo) {
+    if (std::system("command -v python3 > /dev/null 2>&1") != 0)
+        GTEST_SKIP() << "no python3: the report is an index of the data, with no scene to write";
+    const auto directory = fresh_directory("disk_full_report");
+    std::filesystem::create_directories(directory / "report");
+    std::filesystem::create_symlink("/dev/full", directory / "report" / "bed_side.pov.tmp");
+    const auto log = directory.string() + ".out";
+    EXPECT_EQ(run("--set particles.count=60 --set box.width_x=0.035 --set box.width_y=0.035 "
+                  "--set box.height=0.3 --set run.max_time=0.5 --set output.vtk_frames=false "
+                  "--threads 1 --out " + directory.string(),
+                  log),
+              1)
+        << read_file(log);
+    const auto summary = nlohmann::json::parse(read_file(directory / "summary.json"));
+    EXPECT_NE(summary.value("report_error", "").find("the report failed"), std::string::npos)
+        << summary.dump(2);
+    EXPECT_FALSE(summary.contains("analysis_error"));
+    // The report script's own line goes to the pour's stderr (report.py writes it there).
+    EXPECT_NE(read_file(log).find("cannot write " +
+                                  (directory / "report" / "bed_side.pov.tmp").string() +
+                                  ": No space left on device"),
+              std::string::npos)
+        << read_file(log);
+    EXPECT_TRUE(std::filesystem::exists(directory / "analysis.json"));
+    EXPECT_FALSE(std::filesystem::exists(directory / "report" / "bed_side.pov.tmp"));
+}
+
+// A disk full when the pour writes checkpoint.bin and when it writes contacts.csv, simulated
+// without root as above: "<name>.tmp" is made beforehand a symbolic link to /dev/full, where
+// every write fails with ENOSPC. Each pour exits 1 naming the file and the reason, and leaves
+// no .tmp behind (they were left, 0 bytes or partial); a contacts.csv that could not be written
+// is not there under its final name, and neither is the summary.json that would count it.
+TEST(PourCommand, DiskFullLeavesNoTemporaryCheckpointOrContacts) {
+    for (const std::string name : {"checkpoint.bin", "contacts.csv"}) {
+        const auto directory = fresh_directory("disk_full_" + name);
+        std::filesystem::create_directories(directory);
+        std::filesystem::create_symlink("/dev/full", directory / (name + ".tmp"));
+        const auto log = directory.string() + ".out";
+        EXPECT_EQ(run("--set particles.count=30 --set box.width_x=0.05 --set box.width_y=0.05 "
+                      "--set box.height=0.1 --set run.max_steps=200 --threads 1 --no-analysis "
+                      "--out " + directory.string(),
+                      log),
+                  1)
+            << read_file(log);
+        const std::string text = read_file(log);
+        EXPECT_NE(text.find("cannot write " + (directory / (name + ".tmp")).string() +
+                            ": No space left on device"),
+                  std::string::npos)
+            << text;
+        for (const std::string& file : file_names(directory))
+            EXPECT_FALSE(file.ends_with(".tmp")) << name << ": " << file;
+        if (name == "contacts.csv") {
+            EXPECT_FALSE(std::filesystem::exists(directory / "contacts.csv"));
+            EXPECT_FALSE(std::filesystem::exists(directory / "summary.json"));
+        }
+    }
+}
+
 // Two pours into one --out at once: the second is refused (exit 2, naming the directory) while
 // the first goes on, and leaves the first one's files alone. The independent truth is the first
 // pour itself: still running when the second has been refused (waitpid), and its config.toml

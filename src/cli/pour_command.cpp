@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -41,6 +42,36 @@ struct PourOptions {
     bool force = false;  // replace the run in --out: remove the files cylpack wrote there first
 };
 
+// Bytes a pour of `count` particles needs at the least, estimated before anything is allocated
+// so that a run too large for the machine is refused with the numbers instead of ending in a
+// bare std::bad_alloc. A lower estimate on purpose (a run it refuses cannot fit; one it lets
+// through may still run short): per particle 1 KiB, which is the structure-of-arrays state
+// (about 40 doubles: position, velocity, angular momentum and velocity, quaternion, axis,
+// force, torque, inertia, radius, length), the cell grid's per-particle arrays (about 10
+// words) and the packing.csv row built in memory (16 numbers of up to 24 characters); per
+// expected contact two PairContacts (this step's list and the previous one, which carries the
+// tangential history) and 400 bytes of the contacts.csv row built in memory, with 3 contacts
+// per particle: a mean coordination number of 6, counted once per pair (the regression
+// packing of 300 cylinders at L/D = 1 settles at a mean of 5.94, CHANGELOG.md).
+constexpr double memory_per_particle = 1024.0;          // bytes
+constexpr double expected_contacts_per_particle = 3.0;  // pairs, CN / 2
+constexpr double memory_per_contact = 2.0 * sizeof(PairContact) + 400.0;  // bytes
+double estimated_pour_memory(std::int64_t count) {
+    return static_cast<double>(count) *
+           (memory_per_particle + expected_contacts_per_particle * memory_per_contact);
+}
+
+// MemAvailable of /proc/meminfo in bytes; nothing where it cannot be read (not Linux).
+std::optional<double> available_memory() {
+    std::ifstream meminfo("/proc/meminfo");
+    for (std::string key; meminfo >> key;) {
+        double kibibytes = 0.0;
+        if (key == "MemAvailable:" && meminfo >> kibibytes) return kibibytes * 1024.0;
+        meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    }
+    return std::nullopt;
+}
+
 // Each line of text into the run log.
 void log_lines(io::RunLog& log, const std::string& text) {
     std::istringstream lines(text);
@@ -48,19 +79,33 @@ void log_lines(io::RunLog& log, const std::string& text) {
 }
 
 // The analysis and report at the end of a run (output.analysis, output.report, --no-report,
-// --no-analysis). The run's files are written before this, and what goes wrong here is a
-// warning in the log: it never changes the pour's exit status.
-void analyse_and_report(const std::filesystem::path& directory, const Config& config,
-                        const PourOptions& options, io::RunLog& log) {
+// --no-analysis). The run's files are written before this. A part that was asked for and
+// failed (a file that cannot be written, the report script failing or not found) is returned
+// with what failed (both fields empty when none did): the pour then exits 1. A bed too low for the analysis's slab, or a missing
+// matplotlib or povray, is a warning in the log only.
+struct PostprocessingFailure {
+    std::string analysis;  // why the analysis failed, "" when it did not
+    std::string report;    // why the report failed, "" when it did not
+};
+PostprocessingFailure analyse_and_report(const std::filesystem::path& directory,
+                                         const Config& config, const PourOptions& options,
+                                         io::RunLog& log) {
+    PostprocessingFailure failure;
+    bool analysed = false;
     const bool report = config.output.report && !options.no_report && !options.no_analysis;
     const bool analysis = (config.output.analysis || report) && !options.no_analysis;
-    if (!analysis) return;
+    if (!analysis) return failure;
     try {
         std::ostringstream out, err;
-        const AnalysisOutcome outcome = ensure_analysis(directory, true, out, err);
+        const AnalysisOutcome outcome = ensure_analysis(directory, true, out, err, "cylpack pour");
         log_lines(log, out.str() + err.str());
-        if (outcome.status != 0) log.line("warning: no analysis: " + outcome.reason);
-        if (!report) return;
+        analysed = true;
+        if (outcome.status == 3) log.line("warning: no analysis: " + outcome.reason);
+        if (outcome.status == 1 || outcome.status == 2) {
+            failure.analysis = outcome.reason;
+            return failure;  // the report of a failed analysis would fail the same way
+        }
+        if (!report) return failure;
         log.line("report: into " + (directory / "report").string() + " (--no-report skips it)");
         ReportSettings settings;
         settings.analyse = false;
@@ -69,16 +114,17 @@ void analyse_and_report(const std::filesystem::path& directory, const Config& co
         std::ostringstream report_out, report_err;
         const int status = make_report(directory, settings, report_out, report_err);
         log_lines(log, report_out.str() + report_err.str());
-        if (status == 0)
+        if (status == 0) {
             log.line("report: " + (directory / "report" / "index.html").string());
-        else
-            log.line("warning: the report failed (status " + std::to_string(status) +
-                     "); the run's files are complete, run `cylpack report " + directory.string() +
-                     "` again");
+        } else {
+            failure.report = "the report failed (status " + std::to_string(status) +
+                             "); run `cylpack report " + directory.string() + "` again";
+        }
     } catch (const std::exception& e) {
-        log.line(std::string("warning: the analysis or report failed: ") + e.what() +
-                 "; the run's files are complete");
+        (analysed ? failure.report : failure.analysis) =
+            std::string(analysed ? "the report failed: " : "the analysis failed: ") + e.what();
     }
+    return failure;
 }
 
 // The keys --set may change on --resume: they limit or pace the run but do not enter the
@@ -335,6 +381,23 @@ int run_pour(const PourOptions& options) {
         if (description.time_step.warning)
             log.line("warning: the time step is above the recommended one; results may be inaccurate");
 
+        const double needed = estimated_pour_memory(config.particles.count);
+        if (const std::optional<double> available = available_memory();
+            available && needed > *available) {
+            log.line(format("cylpack pour: %s: particles.count = %lld needs about %.3g GB of "
+                            "memory (at least %.0f bytes a particle with its expected contacts), "
+                            "more than the %.3g GB available (MemAvailable in /proc/meminfo); "
+                            "lower particles.count",
+                            config_origin("particles.count",
+                                          resumed ? (directory / "config.toml").string()
+                                                  : options.case_file,
+                                          overrides)
+                                .c_str(),
+                            static_cast<long long>(config.particles.count), needed / 1e9,
+                            estimated_pour_memory(1), *available / 1e9));
+            return exit_input_error;
+        }
+
         Simulation simulation(simulation_settings(config, description.time_step));
         description.threads = simulation.thread_count();
         // The analysis and report at the end keep to the same threads (OpenMP's default team).
@@ -520,9 +583,35 @@ int run_pour(const PourOptions& options) {
                             summary.max_overlap,
                             summary.max_overlap / config.particles.equivalent_diameter,
                             io::crude_solid_fraction(simulation)));
-            analyse_and_report(directory, config, options, log);
+            const PostprocessingFailure failed =
+                analyse_and_report(directory, config, options, log);
+            if (!failed.analysis.empty() || !failed.report.empty()) {
+                // summary.json says what failed, beside the run that did not.
+                description.analysis_error = failed.analysis;
+                description.report_error = failed.report;
+                log.line("cylpack pour: the run's files are complete, but " +
+                         (failed.analysis.empty() ? failed.report : failed.analysis));
+                try {
+                    io::write_file_atomic(directory / "summary.json",
+                                          io::summary_json(summary, description, simulation));
+                } catch (const std::runtime_error& e) {
+                    log.line(std::string("cylpack pour: summary.json does not record it: ") +
+                             e.what());
+                }
+                return exit_run_failed;
+            }
         }
         return status;
+    } catch (const std::bad_alloc&) {
+        // The log of the run says why it stopped too; it is opened anew, as the RunLog went
+        // with the scope that threw.
+        const std::string message =
+            "cylpack pour: out of memory (std::bad_alloc) with particles.count = " +
+            std::to_string(config.particles.count) +
+            ": the run stopped; lower particles.count or free memory";
+        std::cerr << message << "\n";
+        std::ofstream(directory / "log.txt", std::ios::app) << message << "\n";
+        return exit_run_failed;
     } catch (const std::exception& e) {
         std::cerr << "cylpack pour: " << e.what() << "\n";
         return 1;
