@@ -36,7 +36,8 @@ __attribute__((noinline)) double run_pass(const std::vector<Pair>& pairs) {
 int main(int argc, char** argv) {
     using namespace cylpack;
     if (argc != 2) {
-        std::fprintf(stderr, "usage: %s RUN_DIR  (a run directory with config.toml and packing.csv)\n",
+        std::fprintf(stderr,
+                     "usage: %s RUN_DIR  (a run directory with config.toml and packing.csv)\n",
                      argv[0]);
         return 2;
     }

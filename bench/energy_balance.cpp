@@ -3,22 +3,23 @@
 // the energy every step (AT_STEP=k: the contacts around step k), JUMPS=1 each contact's depth
 // change against its gradient's prediction, CHECK=1 the depth against a brute-force minimum.
 // Usage: energy_balance T_END REPORT_EVERY [key=value ...]
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
+#include <map>
 #include <string>
 #include <vector>
-#include <map>
-#include <algorithm>
 
+#include "contact/smoothed_contact.hpp"
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
 #include "model/hertz_mindlin.hpp"
-#include "contact/smoothed_contact.hpp"
 
 using namespace cylpack;
 
-static double total_energy(const Simulation& s, double& kinetic, double& potential, double& elastic) {
+static double total_energy(const Simulation& s, double& kinetic, double& potential,
+                           double& elastic) {
     const Material m = s.settings().material;
     const double e_star = effective_youngs_modulus(m);
     kinetic = potential = elastic = 0.0;
@@ -44,19 +45,23 @@ static double total_energy(const Simulation& s, double& kinetic, double& potenti
 
 // Brute-force check of the engine's smoothed depth: the global minimum of f_s at the engine's
 // angles over a Fibonacci grid refined by Newton, against the engine's depth.
-static void check_contacts(const Simulation& sim, double kappa, long& checked, long& missed, double& worst) {
+static void check_contacts(const Simulation& sim, double kappa, long& checked, long& missed,
+                           double& worst) {
     using namespace smoothed_detail;
     const int grid = 4000;
     for (const PairContact& c : sim.pair_contacts()) {
-        const Cylinder ci{sim.radii()[c.i], sim.lengths()[c.i]}, cj{sim.radii()[c.j], sim.lengths()[c.j]};
+        const Cylinder ci{sim.radii()[c.i], sim.lengths()[c.i]},
+            cj{sim.radii()[c.j], sim.lengths()[c.j]};
         const Vec3 xi = sim.positions()[c.i];
         const Vec3 xj = xi + sim.settings().box.minimum_image(sim.positions()[c.j] - xi);
         const Vec3 ai = normalized(axis(Pose{xi, sim.orientations()[c.i]}));
         const Vec3 aj = normalized(axis(Pose{xj, sim.orientations()[c.j]}));
         const double D = c.geometry.overlap;
-        const FlatSmoothing si = depth_smoothing(ci, D, kappa).smoothing, sj = depth_smoothing(cj, D, kappa).smoothing;
+        const FlatSmoothing si = depth_smoothing(ci, D, kappa).smoothing,
+                            sj = depth_smoothing(cj, D, kappa).smoothing;
         const Vec3 d = xj - xi;
-        double best = 1e9; Vec3 bn;
+        double best = 1e9;
+        Vec3 bn;
         std::vector<std::pair<double, Vec3>> seeds;
         for (int k = 0; k < grid; ++k) {
             const double z = 1.0 - (2.0 * k + 1.0) / grid;
@@ -66,19 +71,30 @@ static void check_contacts(const Simulation& sim, double kappa, long& checked, l
             seeds.push_back({smoothed_overlap(ci, ai, cj, aj, d, n, si, sj).value, n});
         }
         // also the special directions
-        for (Vec3 n : {ai, -ai, aj, -aj, normalized(cross(ai, aj)), -normalized(cross(ai, aj)), normalized(reject(d, ai)), normalized(reject(d, aj)), c.geometry.normal}) {
+        for (Vec3 n : {ai, -ai, aj, -aj, normalized(cross(ai, aj)), -normalized(cross(ai, aj)),
+                       normalized(reject(d, ai)), normalized(reject(d, aj)), c.geometry.normal}) {
             if (!(norm(n) > 0.5) || dot(n, d) < 0) continue;
             seeds.push_back({smoothed_overlap(ci, ai, cj, aj, d, n, si, sj).value, n});
         }
         std::sort(seeds.begin(), seeds.end(), [](auto& a, auto& b) { return a.first < b.first; });
         for (std::size_t k = 0; k < std::min<std::size_t>(12, seeds.size()); ++k) {
-            const SmoothedMinimum m = minimise_smoothed_overlap(ci, ai, cj, aj, d, seeds[k].second, si, sj);
-            if (m.depth < best) { best = m.depth; bn = m.normal; }
+            const SmoothedMinimum m =
+                minimise_smoothed_overlap(ci, ai, cj, aj, d, seeds[k].second, si, sj);
+            if (m.depth < best) {
+                best = m.depth;
+                bn = m.normal;
+            }
         }
         ++checked;
         const double gap = D - best;
-        if (gap > 1e-9 * D + 1e-14) { ++missed; if (gap / D > worst) worst = gap / D;
-            if (std::getenv("CHECKV")) std::printf("missed: D %.4e best %.4e angle %.3e scen %s\n", D, best, std::acos(std::fmin(1.0, dot(bn, c.geometry.normal))), std::string(scenario_name(c.geometry.scenario)).c_str()); }
+        if (gap > 1e-9 * D + 1e-14) {
+            ++missed;
+            if (gap / D > worst) worst = gap / D;
+            if (std::getenv("CHECKV"))
+                std::printf("missed: D %.4e best %.4e angle %.3e scen %s\n", D, best,
+                            std::acos(std::fmin(1.0, dot(bn, c.geometry.normal))),
+                            std::string(scenario_name(c.geometry.scenario)).c_str());
+        }
     }
 }
 
@@ -101,7 +117,8 @@ static Vec3 rotation_vector(Quat from, Quat to) {  // world-frame rotation takin
     return (2.0 * std::atan2(sn, d.w) / sn) * v;
 }
 // Depth change of each persisting contact against the change its gradient predicts (trapezoid).
-static void check_jumps(const Simulation& sim, const Snapshot& before, const Snapshot& after, long long step) {
+static void check_jumps(const Simulation& sim, const Snapshot& before, const Snapshot& after,
+                        long long step) {
     for (const auto& [key, g1] : after.contacts) {
         auto it = before.contacts.find(key);
         if (it == before.contacts.end()) continue;
@@ -112,8 +129,10 @@ static void check_jumps(const Simulation& sim, const Snapshot& before, const Sna
             const Vec3 dxi = box.minimum_image(after.x[i] - before.x[i]);
             const Vec3 dxj = box.minimum_image(after.x[j] - before.x[j]);
             const Vec3 ri = g.point - xi, rj = g.point - xj;
-            const Vec3 ti = rotation_vector(before.q[i], after.q[i]), tj = rotation_vector(before.q[j], after.q[j]);
-            return g.force_factor * (dot(g.normal, dxi - dxj) + dot(ti, cross(ri, g.normal)) - dot(tj, cross(rj, g.normal)));
+            const Vec3 ti = rotation_vector(before.q[i], after.q[i]),
+                       tj = rotation_vector(before.q[j], after.q[j]);
+            return g.force_factor * (dot(g.normal, dxi - dxj) + dot(ti, cross(ri, g.normal)) -
+                                     dot(tj, cross(rj, g.normal)));
         };
         const Vec3 xi0 = before.x[i], xj0 = xi0 + box.minimum_image(before.x[j] - xi0);
         const Vec3 xi1 = after.x[i], xj1 = xi1 + box.minimum_image(after.x[j] - xi1);
@@ -121,9 +140,12 @@ static void check_jumps(const Simulation& sim, const Snapshot& before, const Sna
         const double actual = g1.overlap - g0.overlap;
         const double residual = actual - pred;
         if (std::fabs(residual) > 1e-7 * 0.01)
-            std::printf("jump step %lld %d-%d %s->%s D %.4e->%.4e actual %+.3e pred %+.3e resid %+.3e n-angle %.3e\n", step, i, j,
-                        std::string(scenario_name(g0.scenario)).c_str(), std::string(scenario_name(g1.scenario)).c_str(), g0.overlap, g1.overlap, actual, pred, residual,
-                        std::acos(std::fmin(1.0, dot(g0.normal, g1.normal))));
+            std::printf(
+                "jump step %lld %d-%d %s->%s D %.4e->%.4e actual %+.3e pred %+.3e resid %+.3e "
+                "n-angle %.3e\n",
+                step, i, j, std::string(scenario_name(g0.scenario)).c_str(),
+                std::string(scenario_name(g1.scenario)).c_str(), g0.overlap, g1.overlap, actual,
+                pred, residual, std::acos(std::fmin(1.0, dot(g0.normal, g1.normal))));
     }
 }
 
@@ -156,14 +178,19 @@ int main(int argc, char** argv) {
             check_jumps(sim, previous, now, sim.step_count());
             previous = std::move(now);
         }
-        const long long check_from = std::getenv("CHECK_FROM") ? std::atoll(std::getenv("CHECK_FROM")) : 0;
-        const long long check_to = std::getenv("CHECK_TO") ? std::atoll(std::getenv("CHECK_TO")) : -1;
+        const long long check_from =
+            std::getenv("CHECK_FROM") ? std::atoll(std::getenv("CHECK_FROM")) : 0;
+        const long long check_to =
+            std::getenv("CHECK_TO") ? std::atoll(std::getenv("CHECK_TO")) : -1;
         const bool check_now = (std::getenv("CHECK") && sim.step_count() % 50 == 0) ||
                                (sim.step_count() >= check_from && sim.step_count() <= check_to);
         if (check_now) {
-            static long checked = 0, missed = 0; static double worst = 0;
+            static long checked = 0, missed = 0;
+            static double worst = 0;
             check_contacts(sim, settings.flat_smoothing, checked, missed, worst);
-            if (sim.step_count() % 1000 == 0 || check_to >= 0) std::printf("check: %ld contacts, %ld with a lower minimum (worst %.3e of D)\n", checked, missed, worst);
+            if (sim.step_count() % 1000 == 0 || check_to >= 0)
+                std::printf("check: %ld contacts, %ld with a lower minimum (worst %.3e of D)\n",
+                            checked, missed, worst);
         }
         if (trace) {
             double k, p, u;
@@ -171,11 +198,19 @@ int main(int argc, char** argv) {
             const char* at_step = std::getenv("AT_STEP");
             if (!at_step) std::printf("E %lld %.12e\n", (long long)sim.step_count(), e);
             if (at_step && std::llabs(sim.step_count() - std::atoll(at_step)) <= 3) {
-                std::printf("step %lld t %.5f dE %+.3e (%+.4f %%PE0):", (long long)sim.step_count(), sim.time(), e - last, 100*(e-last)/p0);
+                std::printf("step %lld t %.5f dE %+.3e (%+.4f %%PE0):", (long long)sim.step_count(),
+                            sim.time(), e - last, 100 * (e - last) / p0);
                 for (const PairContact& c : sim.pair_contacts())
-                    std::printf(" [%d-%d %s %.3e f%.4f]", c.i, c.j, std::string(scenario_name(c.geometry.scenario)).c_str(), c.geometry.overlap, c.geometry.force_factor);
+                    std::printf(" [%d-%d %s %.3e f%.4f]", c.i, c.j,
+                                std::string(scenario_name(c.geometry.scenario)).c_str(),
+                                c.geometry.overlap, c.geometry.force_factor);
                 for (std::size_t q = 0; q < sim.size(); ++q)
-                    if (sim.wall_geometries()[q].touching) std::printf(" [%zu-w %s %.3e f%.4f]", q, std::string(scenario_name(sim.wall_geometries()[q].scenario)).c_str(), sim.wall_geometries()[q].overlap, sim.wall_geometries()[q].force_factor);
+                    if (sim.wall_geometries()[q].touching)
+                        std::printf(
+                            " [%zu-w %s %.3e f%.4f]", q,
+                            std::string(scenario_name(sim.wall_geometries()[q].scenario)).c_str(),
+                            sim.wall_geometries()[q].overlap,
+                            sim.wall_geometries()[q].force_factor);
                 std::printf("\n");
             }
             last = e;
@@ -183,9 +218,10 @@ int main(int argc, char** argv) {
         if (sim.time() >= next - 1e-12) {
             double k, p, u;
             const double e = total_energy(sim, k, p, u);
-            std::printf("t %.4f  E %.10g  drift %+.4f %%PE0  K %.4g U %.4g contacts %zu max_ov %.3g\n",
-                        sim.time(), e, 100.0 * (e - start) / p0, k, u, sim.pair_contacts().size(),
-                        sim.max_overlap());
+            std::printf(
+                "t %.4f  E %.10g  drift %+.4f %%PE0  K %.4g U %.4g contacts %zu max_ov %.3g\n",
+                sim.time(), e, 100.0 * (e - start) / p0, k, u, sim.pair_contacts().size(),
+                sim.max_overlap());
             std::fflush(stdout);
             next += every;
         }

@@ -29,7 +29,9 @@ Vec3 random_unit(std::mt19937_64& rng) {
     return normalized(Vec3{normal(rng), normal(rng), normal(rng)});
 }
 
-Quat random_orientation(std::mt19937_64& rng) { return quat_from_z_to(random_unit(rng)); }
+Quat random_orientation(std::mt19937_64& rng) {
+    return quat_from_z_to(random_unit(rng));
+}
 
 // Places j along a random direction from i at the centre distance where the pair first touches
 // (bisection on collide), then moves it in by `depth_fraction` of min(R, L) to make an overlap.
@@ -42,7 +44,8 @@ Pair near_contact(std::mt19937_64& rng, Cylinder ci, Quat qi, Cylinder cj, Quat 
         pair.pose_j.position = mid * direction;
         (collide(ci, pair.pose_i, cj, pair.pose_j).touching ? inside : outside) = mid;
     }
-    const double scale = std::fmin(std::fmin(ci.radius, ci.length), std::fmin(cj.radius, cj.length));
+    const double scale =
+        std::fmin(std::fmin(ci.radius, ci.length), std::fmin(cj.radius, cj.length));
     pair.pose_j.position = (outside - depth_fraction * scale) * direction;
     (void)rng;
     return pair;
@@ -62,7 +65,8 @@ std::vector<Pair> make_family(int family) {
         switch (family) {
             case 0: {  // far apart: rejected by the bounding spheres
                 const Vec3 x = (1.05 + depth(rng) * 20.0) * reach * random_unit(rng);
-                pairs.push_back({ci, cj, {{}, random_orientation(rng)}, {x, random_orientation(rng)}});
+                pairs.push_back(
+                    {ci, cj, {{}, random_orientation(rng)}, {x, random_orientation(rng)}});
                 break;
             }
             case 1:  // bounding spheres overlap, bodies just apart
@@ -72,7 +76,8 @@ std::vector<Pair> make_family(int family) {
                 break;
             case 2:  // random orientations, touching (the mix a poured bed produces)
                 pairs.push_back(near_contact(rng, ci, random_orientation(rng), cj,
-                                             random_orientation(rng), random_unit(rng), depth(rng)));
+                                             random_orientation(rng), random_unit(rng),
+                                             depth(rng)));
                 break;
             case 3:  // stacked parallel disks: face-face
                 pairs.push_back(near_contact(rng, ci, Quat{}, cj, Quat{},
@@ -97,7 +102,8 @@ std::vector<Pair> make_family(int family) {
             }
             default: {  // edge against edge: rims facing along a diagonal
                 const Quat qj = quat_from_z_to(normalized(Vec3{0.3, 1, 0.5}));
-                const Vec3 direction = normalized(Vec3{ci.radius, 0.1 * ci.radius, 0.5 * ci.length});
+                const Vec3 direction =
+                    normalized(Vec3{ci.radius, 0.1 * ci.radius, 0.5 * ci.length});
                 pairs.push_back(near_contact(rng, ci, Quat{}, cj, qj, direction, depth(rng)));
                 break;
             }
@@ -106,9 +112,9 @@ std::vector<Pair> make_family(int family) {
     return pairs;
 }
 
-const char* const family_names[] = {"separated_far",   "separated_near", "touching_random",
-                                    "stacked_disks",   "parallel_bands", "crossed_rods",
-                                    "edge_on_face",    "edge_on_edge"};
+const char* const family_names[] = {"separated_far", "separated_near", "touching_random",
+                                    "stacked_disks", "parallel_bands", "crossed_rods",
+                                    "edge_on_face",  "edge_on_edge"};
 
 void cylinder_pair(benchmark::State& state) {
     const int family = static_cast<int>(state.range(0));

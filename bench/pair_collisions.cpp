@@ -23,7 +23,8 @@ static double energy(const Simulation& s) {
     for (std::size_t p = 0; p < s.size(); ++p) {
         const ContactGeometry& g = s.wall_geometries()[p];
         if (!g.touching) continue;
-        e += (8.0 / 15.0) * e_star * std::sqrt(s.radii()[p]) * g.overlap * g.overlap * std::sqrt(g.overlap);
+        e += (8.0 / 15.0) * e_star * std::sqrt(s.radii()[p]) * g.overlap * g.overlap *
+             std::sqrt(g.overlap);
     }
     for (const PairContact& c : s.pair_contacts()) {
         const double r = effective_radius(s.radii()[c.i], s.radii()[c.j]);
@@ -43,9 +44,19 @@ int main(int argc, char** argv) {
     const Cylinder shape{0.5 * diameter, aspect * diameter};
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> u(-1, 1);
-    auto rand_unit = [&]() { Vec3 v; do { v = {u(rng), u(rng), u(rng)}; } while (norm(v) > 1 || norm(v) < 0.1); return normalized(v); };
-    auto rand_quat = [&]() { Quat q{u(rng), u(rng), u(rng), u(rng)}; return normalized(q); };
-    double sum_abs = 0, sum = 0; int done = 0;
+    auto rand_unit = [&]() {
+        Vec3 v;
+        do {
+            v = {u(rng), u(rng), u(rng)};
+        } while (norm(v) > 1 || norm(v) < 0.1);
+        return normalized(v);
+    };
+    auto rand_quat = [&]() {
+        Quat q{u(rng), u(rng), u(rng), u(rng)};
+        return normalized(q);
+    };
+    double sum_abs = 0, sum = 0;
+    int done = 0;
     const bool floor = std::getenv("FLOOR") != nullptr;
     for (int k = 0; k < count; ++k) {
         SimulationSettings st;
@@ -69,30 +80,46 @@ int main(int argc, char** argv) {
         const Quat qi = rand_quat(), qj = rand_quat();
         const Vec3 wi = 30.0 * u(rng) * rand_unit(), wj = 30.0 * u(rng) * rand_unit();
         if (floor) {
-            sim.add_particle(shape, Pose{Vec3{0.5, 0.5, 0.6 * reach}, qi}, Vec3{0.3 * u(rng), 0.3 * u(rng), -speed}, wi);
+            sim.add_particle(shape, Pose{Vec3{0.5, 0.5, 0.6 * reach}, qi},
+                             Vec3{0.3 * u(rng), 0.3 * u(rng), -speed}, wi);
         } else {
             sim.add_particle(shape, Pose{c - 0.6 * reach * dir, qi}, 0.5 * speed * dir, wi);
-            sim.add_particle(shape, Pose{c + 0.6 * reach * dir + lateral, qj}, -0.5 * speed * dir, wj);
+            sim.add_particle(shape, Pose{c + 0.6 * reach * dir + lateral, qj}, -0.5 * speed * dir,
+                             wj);
         }
         sim.compute_forces();
-        auto in_contact = [&]() { return !sim.pair_contacts().empty() || (floor && sim.wall_geometries()[0].touching); };
+        auto in_contact = [&]() {
+            return !sim.pair_contacts().empty() || (floor && sim.wall_geometries()[0].touching);
+        };
         if (in_contact()) continue;
         const double e0 = energy(sim);
-        bool touched = false; int steps = 0; std::string label = "none"; double maxov = 0;
+        bool touched = false;
+        int steps = 0;
+        std::string label = "none";
+        double maxov = 0;
         while (steps < 200000) {
-            sim.step(); ++steps;
+            sim.step();
+            ++steps;
             if (in_contact()) {
                 touched = true;
                 const auto& g = floor ? sim.wall_geometries()[0] : sim.pair_contacts()[0].geometry;
-                if (g.overlap > maxov) { maxov = g.overlap; label = std::string(scenario_name(g.scenario)); }
-            } else if (touched) break;
+                if (g.overlap > maxov) {
+                    maxov = g.overlap;
+                    label = std::string(scenario_name(g.scenario));
+                }
+            } else if (touched)
+                break;
             if (!touched && steps > 5000) break;
         }
         if (!touched) continue;
         const double e1 = energy(sim);
         const double rel = (e1 - e0) / e0;
-        sum_abs += std::fabs(rel); sum += rel; ++done;
-        if (std::getenv("ALL") || std::fabs(rel) > 1e-3) std::printf("%d %s maxov %.3e rel %+.3e\n", k, label.c_str(), maxov, rel);
+        sum_abs += std::fabs(rel);
+        sum += rel;
+        ++done;
+        if (std::getenv("ALL") || std::fabs(rel) > 1e-3)
+            std::printf("%d %s maxov %.3e rel %+.3e\n", k, label.c_str(), maxov, rel);
     }
-    std::printf("collisions %d mean |dE/E| %.3e mean dE/E %+.3e\n", done, sum_abs / done, sum / done);
+    std::printf("collisions %d mean |dE/E| %.3e mean dE/E %+.3e\n", done, sum_abs / done,
+                sum / done);
 }

@@ -57,15 +57,16 @@ const Replay& replay() {
     static const Replay made = [] {
         Replay r;
         const char* count = std::getenv("CYLPACK_REPLAY_COUNT");
-        const Config config = load_config(
-            std::nullopt, {"particles.count=" + std::string(count ? count : "1000"),
-                           "box.width_x=0.063", "box.width_y=0.063", "run.seed=1",
-                           "run.threads=1"});
+        const Config config =
+            load_config(std::nullopt,
+                        {"particles.count=" + std::string(count ? count : "1000"),
+                         "box.width_x=0.063", "box.width_y=0.063", "run.seed=1", "run.threads=1"});
         SimulationSettings settings = simulation_settings(config, choose_time_step(config));
         settings.max_time = 1e9;
         Simulation s(settings);
         s.insert_particles(config);
-        for (std::size_t p = 0; p < s.size(); ++p) r.shapes.push_back({s.radii()[p], s.lengths()[p]});
+        for (std::size_t p = 0; p < s.size(); ++p)
+            r.shapes.push_back({s.radii()[p], s.lengths()[p]});
         r.box = settings.box;
         const double starts[phase_count] = {0.3, 0.7, 1.4};
         for (int phase = 0; phase < phase_count; ++phase) {

@@ -97,7 +97,8 @@ void report(benchmark::State& state, const Simulation& s, std::int64_t steps) {
     state.counters["%merge"] = share(t.contact_merge);
     state.counters["%law"] = share(t.contact_law);
     state.counters["%reduction"] = share(t.reduction);
-    const double computations = static_cast<double>(std::max<std::int64_t>(1, t.force_computations));
+    const double computations =
+        static_cast<double>(std::max<std::int64_t>(1, t.force_computations));
     state.counters["candidates"] = static_cast<double>(t.candidate_pairs) / computations;
     state.counters["contacts"] = static_cast<double>(t.touching_pairs) / computations;
     state.counters["cached"] = static_cast<double>(t.cached_separations) / computations;

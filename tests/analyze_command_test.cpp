@@ -1,7 +1,5 @@
 // End-to-end tests of `cylpack analyze` through the built binary on a hand-built run directory.
 #include <gtest/gtest.h>
-
-#include "support/command.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,6 +18,7 @@
 #include "analysis/analyze_run.hpp"
 #include "io/config.hpp"
 #include "io/csv.hpp"
+#include "support/command.hpp"
 
 namespace {
 
@@ -160,7 +159,7 @@ class AnalyzeCommand : public ::testing::Test {
 
     CommandResult cylpack(const std::string& arguments) const {
         return ::cylpack::testing::run_captured(CYLPACK_BINARY, arguments,
-                                              dir_.parent_path() / dir_.filename());
+                                                dir_.parent_path() / dir_.filename());
     }
 
     CommandResult analyze(const std::string& extra = "") const {
@@ -375,8 +374,9 @@ TEST_F(AnalyzeCommand, ContactsCutAtARowBoundaryAreRefused) {
     const int columns = columns_per_side * columns_per_side;
     const int pairs = columns * (layers - 1) + 2 * columns * layers;
     ASSERT_EQ(pairs, 560);
-    write_text(dir_ / "summary.json", "{\"settle_reason\": \"settled\", \"steps\": 1, "
-                                      "\"pair_contacts\": 560, \"wall_contacts\": 16}\n");
+    write_text(dir_ / "summary.json",
+               "{\"settle_reason\": \"settled\", \"steps\": 1, "
+               "\"pair_contacts\": 560, \"wall_contacts\": 16}\n");
     const CommandResult whole = analyze();
     ASSERT_EQ(whole.status, 0) << whole.err;
 

@@ -5,14 +5,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -44,13 +43,18 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
-bool same_bits(Vec3 a, Vec3 b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(Vec3 a, Vec3 b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 bool same_geometry(const ContactGeometry& a, const ContactGeometry& b) {
-    return a.touching == b.touching && a.scenario == b.scenario && same_bits(a.overlap, b.overlap) &&
-           same_bits(a.normal, b.normal) && same_bits(a.point, b.point);
+    return a.touching == b.touching && a.scenario == b.scenario &&
+           same_bits(a.overlap, b.overlap) && same_bits(a.normal, b.normal) &&
+           same_bits(a.point, b.point);
 }
 
 bool same_force(const ContactForce& a, const ContactForce& b) {
@@ -272,9 +276,9 @@ std::filesystem::path* PourResume::interrupted_ = nullptr;
 // work on copies), so they pass in any order and in one process.
 TEST_F(PourResume, PhysicsKeyCannotBeSetOnResume) {
     const std::string log = interrupted_->string() + ".physics";
-    EXPECT_EQ(pour("--resume " + interrupted_->string() + " --set material.sliding_friction=0.5",
-                   log),
-              2);  // a usage error (DESIGN.md: exit status 2)
+    EXPECT_EQ(
+        pour("--resume " + interrupted_->string() + " --set material.sliding_friction=0.5", log),
+        2);  // a usage error (DESIGN.md: exit status 2)
     EXPECT_NE(read_file(log).find("only run.max_time, run.max_steps"), std::string::npos)
         << read_file(log);
 }
@@ -344,8 +348,7 @@ TEST_F(PourResume, FinishedRunIsLeftAsItIs) {
     for (const std::string more : {"", " --set run.max_steps=2400 --set run.threads=1"}) {
         const std::string log = copy.string() + ".resume";
         EXPECT_EQ(pour("--resume " + copy.string() + more, log), 0) << read_file(log);
-        EXPECT_NE(read_file(log).find("the run in " + copy.string() +
-                                      " is finished at step 2400"),
+        EXPECT_NE(read_file(log).find("the run in " + copy.string() + " is finished at step 2400"),
                   std::string::npos)
             << read_file(log);
         EXPECT_EQ(read_file(copy / "summary.json"), summary) << more;

@@ -250,9 +250,9 @@ TEST(ConfigFile, UnknownKeySuggestsTheNearestKnownKey) {
     expect_one_problem(problems_of("seed = 3\n"),
                        {"unknown key 'seed'", "did you mean 'run.seed'?"});
     // The table folded into the name (a habit of flat configs), in any table or none.
-    expect_one_problem(problems_of("[run]\nparticle_count = 500\n"),
-                       {"case.toml:2:", "unknown key 'run.particle_count'",
-                        "did you mean 'particles.count'?"});
+    expect_one_problem(
+        problems_of("[run]\nparticle_count = 500\n"),
+        {"case.toml:2:", "unknown key 'run.particle_count'", "did you mean 'particles.count'?"});
     expect_one_problem(problems_of("box_height = 1.0\n"),
                        {"unknown key 'box_height'", "did you mean 'box.height'?"});
     // Nothing near: no guess.
@@ -399,8 +399,9 @@ TEST(ConfigValidation, TimeStepThreadsAndRunLimits) {
 
 TEST(ConfigValidation, OverlapLimitIsAFractionOfTheParticle) {
     for (const auto* value : {"0", "1.5", "-0.2"}) {
-        expect_one_problem(override_problems({std::string("run.overlap_limit=") + value}),
-                           {"run.overlap_limit = ", value, "(0, 1]", "smallest particle dimension"});
+        expect_one_problem(
+            override_problems({std::string("run.overlap_limit=") + value}),
+            {"run.overlap_limit = ", value, "(0, 1]", "smallest particle dimension"});
     }
     EXPECT_TRUE(override_problems({"run.overlap_limit=1"}).empty());
     EXPECT_TRUE(override_problems({"run.overlap_limit=0.1"}).empty());
@@ -644,9 +645,9 @@ TEST_F(ConfigOnDisk, TimeStepThatPourRefusesIsRefused) {
     const CommandResult pour =
         run_command("pour --set run.time_step=1.0 --out \"" + out.string() + "\"");
     EXPECT_EQ(WEXITSTATUS(pour.status), 2) << pour.output;
-    EXPECT_NE(pour.output.find("cylpack pour: --set run.time_step=1.0: run.time_step refused: " +
-                               reason),
-              std::string::npos)
+    EXPECT_NE(
+        pour.output.find("cylpack pour: --set run.time_step=1.0: run.time_step refused: " + reason),
+        std::string::npos)
         << pour.output << "\nconfig said: " << reason;
 
     const auto path = write("case.toml", "[run]\ntime_step = 1.0\n");

@@ -476,25 +476,25 @@ ObliqueImpact crossed_rods_impact(const CrossedRods& pair, double incidence) {
 // the contact's duration).
 TEST(ObliqueImpact, GrossSlidingImpulsesObeyCoulombsLaw) {
     for (const double kappa : {0.0, 1.0})
-    for (const double friction : {0.3, 0.6})
-        for (const bool damped : {false, true})
-            for (const double degrees : {75.0, 85.0}) {
-                SCOPED_TRACE(testing::Message() << "kappa " << kappa << " mu " << friction
-                                                << (damped ? " damped" : "") << " at " << degrees
-                                                << " degrees");
-                const CrossedRods pair{6.0, friction, damped, kappa};
-                const ObliqueImpact impact = crossed_rods_impact(pair, degrees * pi / 180.0);
-                ASSERT_GT(impact.contact_steps, kappa == 0.0 ? 300 : 150);
-                EXPECT_TRUE(impact.band_band_throughout);
-                EXPECT_LT(impact.largest_axis_tilt, 1e-3);
-                ASSERT_GT(impact.normal_impulse, 0.0);
-                EXPECT_NEAR(impact.tangential_impulse / impact.normal_impulse, friction,
-                            0.01 * friction);
-                const ImpactMasses masses =
-                    crossed_rods_masses(pair, crossed_rods_settings(pair).material.density);
-                const double expected = friction * impact.normal_impulse / masses.tangential;
-                EXPECT_NEAR(impact.tangential_velocity_change, expected, 0.01 * expected);
-            }
+        for (const double friction : {0.3, 0.6})
+            for (const bool damped : {false, true})
+                for (const double degrees : {75.0, 85.0}) {
+                    SCOPED_TRACE(testing::Message()
+                                 << "kappa " << kappa << " mu " << friction
+                                 << (damped ? " damped" : "") << " at " << degrees << " degrees");
+                    const CrossedRods pair{6.0, friction, damped, kappa};
+                    const ObliqueImpact impact = crossed_rods_impact(pair, degrees * pi / 180.0);
+                    ASSERT_GT(impact.contact_steps, kappa == 0.0 ? 300 : 150);
+                    EXPECT_TRUE(impact.band_band_throughout);
+                    EXPECT_LT(impact.largest_axis_tilt, 1e-3);
+                    ASSERT_GT(impact.normal_impulse, 0.0);
+                    EXPECT_NEAR(impact.tangential_impulse / impact.normal_impulse, friction,
+                                0.01 * friction);
+                    const ImpactMasses masses =
+                        crossed_rods_masses(pair, crossed_rods_settings(pair).material.density);
+                    const double expected = friction * impact.normal_impulse / masses.tangential;
+                    EXPECT_NEAR(impact.tangential_velocity_change, expected, 0.01 * expected);
+                }
 }
 
 // (b) The end of gross sliding. The truth used: the MBF analysis above for DESIGN.md's spring,

@@ -1,7 +1,5 @@
 // End-to-end tests of `cylpack contact` through the built binary: the CSV contract and its errors.
 #include <gtest/gtest.h>
-
-#include "support/command.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +12,7 @@
 #include <vector>
 
 #include "io/csv.hpp"
+#include "support/command.hpp"
 
 namespace {
 
@@ -51,7 +50,7 @@ class ContactCommand : public ::testing::Test {
     // Runs `cylpack <arguments>` with stdout and stderr captured beside the test directory.
     CommandResult cylpack(const std::string& arguments) const {
         return ::cylpack::testing::run_captured(CYLPACK_BINARY, arguments,
-                                              dir_.parent_path() / dir_.filename());
+                                                dir_.parent_path() / dir_.filename());
     }
 
     // Writes `input` to in.csv and runs the command on it, output to out.csv.
@@ -300,10 +299,10 @@ TEST_F(ContactCommand, OutputThatIsTheInputIsRefused) {
     fs::create_directories(path("sub"));
     fs::create_symlink(path("in.csv"), path("link.csv"));
     fs::create_hard_link(path("in.csv"), path("hard.csv"));
-    for (const fs::path& output : {path("in.csv"), path("sub") / ".." / "in.csv", path("link.csv"),
-                                   path("hard.csv")}) {
-        const CommandResult run = cylpack("contact -i '" + path("in.csv").string() + "' -o '" +
-                                          output.string() + "'");
+    for (const fs::path& output :
+         {path("in.csv"), path("sub") / ".." / "in.csv", path("link.csv"), path("hard.csv")}) {
+        const CommandResult run =
+            cylpack("contact -i '" + path("in.csv").string() + "' -o '" + output.string() + "'");
         EXPECT_EQ(run.status, 2) << output;
         EXPECT_NE(run.err.find("the output file '" + output.string() + "' is the input file '" +
                                path("in.csv").string() + "'"),
@@ -341,8 +340,8 @@ TEST_F(ContactCommand, HelpExplainsTheContract) {
 // of D; docs/contact_point.md), solved here by iteration.
 TEST_F(ContactCommand, FlatSmoothingGivesTheDomesFixedPointAndItsForceFactor) {
     write_text(path("in.csv"), input_header + "\n" + stacked_row + "\n" + separated_row + "\n");
-    const CommandResult run = cylpack("contact --input '" + path("in.csv").string() +
-                                      "' --output - --flat-smoothing 1");
+    const CommandResult run =
+        cylpack("contact --input '" + path("in.csv").string() + "' --output - --flat-smoothing 1");
     ASSERT_EQ(run.status, 0) << run.err;
     const auto lines = lines_of(run.out);
     ASSERT_EQ(lines.size(), 3u);
@@ -351,7 +350,8 @@ TEST_F(ContactCommand, FlatSmoothingGivesTheDomesFixedPointAndItsForceFactor) {
     ASSERT_EQ(f.size(), 11u);
     const double radius = 0.005, delta = 1e-4;
     double depth = delta;
-    for (int k = 0; k < 100; ++k) depth = delta + 2.0 * radius * std::tan(0.5 * depth / (2.0 * radius));
+    for (int k = 0; k < 100; ++k)
+        depth = delta + 2.0 * radius * std::tan(0.5 * depth / (2.0 * radius));
     const double eps = depth / (2.0 * radius);
     EXPECT_NEAR(number(f[2]), depth, 1e-12);
     EXPECT_NEAR(number(f[5]), 1.0, 1e-12);
@@ -364,8 +364,8 @@ TEST_F(ContactCommand, FlatSmoothingGivesTheDomesFixedPointAndItsForceFactor) {
 // Every usage error exits with 2 (DESIGN.md), whichever option CLI11 refuses.
 TEST_F(ContactCommand, UsageErrorsExitWithTwo) {
     write_text(path("in.csv"), input_header + "\n" + stacked_row + "\n");
-    const CommandResult range = cylpack("contact --input '" + path("in.csv").string() +
-                                        "' --output - --flat-smoothing 2");
+    const CommandResult range =
+        cylpack("contact --input '" + path("in.csv").string() + "' --output - --flat-smoothing 2");
     EXPECT_EQ(range.status, 2);
     EXPECT_NE(range.err.find("--flat-smoothing"), std::string::npos) << range.err;
     EXPECT_EQ(cylpack("contact --output -").status, 2);

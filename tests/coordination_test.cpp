@@ -124,7 +124,7 @@ TEST(CoordinationWithinGap, CountsPairsExactlyFromTheirGap) {
     const std::vector<Cylinder> shapes(4, c);
     const std::vector<Pose> poses = {
         {{0.05, 0.05, 0.005}, up},
-        {{0.05, 0.05, 0.015 + g0}, up},            // on 0, faces g0 apart
+        {{0.05, 0.05, 0.015 + g0}, up},                     // on 0, faces g0 apart
         {{0.002, 0.02, 0.005}, up},                         // beside 3 across x = 0:
         {{width + 0.002 - (0.01 + g0), 0.02, 0.005}, up}};  // centres 2 R + g0 apart
     const Slab all{0.0, 1.0};
@@ -155,7 +155,8 @@ TEST(CoordinationWithinGap, GapsTheBoxCannotHoldHaveNoValue) {
     const std::vector<Pose> poses = {{{0.01, 0.01, 0.005}, up}, {{0.01, 0.01, 0.01505}, up}};
     const double limit = 2.0 * (0.0285 / (4.0 * std::sqrt(2.0)) - 0.005);
     const std::vector<double> gaps = {0.99 * limit, 1.01 * limit, 0.0};
-    const auto mean = mean_coordination_within_gaps(shapes, poses, 0.0285, 0.0285, {0.0, 1.0}, gaps);
+    const auto mean =
+        mean_coordination_within_gaps(shapes, poses, 0.0285, 0.0285, {0.0, 1.0}, gaps);
     ASSERT_EQ(mean.size(), 3u);
     ASSERT_TRUE(mean[0].has_value());
     EXPECT_EQ(*mean[0], 1.0);  // 0.0763 mm > 0.05 mm: neighbours
@@ -175,8 +176,8 @@ TEST(CoordinationWithinGap, MatchesAllPairsBruteForce) {
     for (int k = 0; k < 150; ++k) {
         shapes.push_back({0.004 + 0.002 * unit(rng), 0.003 + 0.012 * unit(rng)});
         const Vec3 axis = normalized(Vec3{unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5});
-        poses.push_back({{width * unit(rng), width * unit(rng), 0.05 * unit(rng)},
-                         quat_from_z_to(axis)});
+        poses.push_back(
+            {{width * unit(rng), width * unit(rng), 0.05 * unit(rng)}, quat_from_z_to(axis)});
     }
     const std::vector<double> gaps = {0.0, 5e-4, 2e-3};
     const Slab slab{0.01, 0.04};

@@ -1,7 +1,5 @@
 // The DEM time loop: rest heights on the floor, sliding friction, Newton's third law, periodic
 // images, thread-count determinism, insertion and time-step refusal, and a small settled pour.
-#include "engine/simulation.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +11,7 @@
 
 #include "contact/cylinder_cylinder.hpp"
 #include "contact/cylinder_plane.hpp"
+#include "engine/simulation.hpp"
 #include "io/config.hpp"
 #include "io/run_output.hpp"
 #include "model/time_step.hpp"
@@ -40,12 +39,15 @@ SimulationSettings point_law_settings() {
     return settings;
 }
 
-Cylinder table2_shape() { return particle_shape(Config{}.particles); }
+Cylinder table2_shape() {
+    return particle_shape(Config{}.particles);
+}
 
 // Static Hertz overlap against the floor: m g = (4/3) E* sqrt(R*) delta^(3/2), R* = R (DESIGN.md).
 double static_wall_overlap(const Cylinder& shape, const Material& material, double g) {
     const double mass = material.density * volume(shape);
-    const double stiffness = (4.0 / 3.0) * effective_youngs_modulus(material) * std::sqrt(shape.radius);
+    const double stiffness =
+        (4.0 / 3.0) * effective_youngs_modulus(material) * std::sqrt(shape.radius);
     return std::pow(mass * g / stiffness, 2.0 / 3.0);
 }
 
@@ -147,11 +149,13 @@ void expect_topples_to_rest(double tilt, bool onto_face, double kappa) {
     if (onto_face) {
         const double residual_tilt = std::acos(std::min(1.0, axis_z));
         EXPECT_LT(residual_tilt, 3.0 * delta / (2.0 * shape.radius));
-        EXPECT_NEAR(after.z, 0.5 * shape.length - delta, shape.radius * residual_tilt + 0.02 * delta);
+        EXPECT_NEAR(after.z, 0.5 * shape.length - delta,
+                    shape.radius * residual_tilt + 0.02 * delta);
     } else {
         const double residual_tilt = std::asin(axis_z);
         EXPECT_LT(residual_tilt, 3.0 * delta / shape.length);
-        EXPECT_NEAR(after.z, shape.radius - delta, 0.5 * shape.length * residual_tilt + 0.02 * delta);
+        EXPECT_NEAR(after.z, shape.radius - delta,
+                    0.5 * shape.length * residual_tilt + 0.02 * delta);
     }
     // No drift: 0.2 s of rest moves it by less than 1 micrometre.
     EXPECT_LT(norm(after - before), 1e-6);
@@ -180,7 +184,8 @@ TEST(EngineFriction, SlidingFaceStopsAtCoulombDistance) {
     Vec3 previous = start;
     for (int k = 0; k < 10000 && simulation.velocities()[0].x > 1e-4 * v0; ++k) {
         simulation.step();
-        travelled += simulation.settings().box.minimum_image(simulation.positions()[0] - previous).x;
+        travelled +=
+            simulation.settings().box.minimum_image(simulation.positions()[0] - previous).x;
         previous = simulation.positions()[0];
     }
     const double expected = v0 * v0 / (2.0 * material.sliding_friction * 9.81);
@@ -215,8 +220,10 @@ HeadOn head_on_impact(double normal_damping, double speed, double step_fraction 
     int touching_steps = 0;
     for (int k = 0; k < 20000; ++k) {
         simulation.step();
-        if (!simulation.pair_contacts().empty()) ++touching_steps;
-        else if (touching_steps > 0) break;
+        if (!simulation.pair_contacts().empty())
+            ++touching_steps;
+        else if (touching_steps > 0)
+            break;
     }
     const double relative = simulation.velocities()[1].z - simulation.velocities()[0].z;
     result.restitution = relative / speed;
@@ -230,8 +237,8 @@ TEST(EngineImpact, UndampedHeadOnReboundsFullyInTheHertzTime) {
     const Cylinder shape = table2_shape();
     const Material material = table2_settings().material;
     const double mass = material.density * volume(shape);
-    const double expected_time =
-        hertz_contact_time(0.5 * mass, 0.5 * shape.radius, effective_youngs_modulus(material), speed);
+    const double expected_time = hertz_contact_time(0.5 * mass, 0.5 * shape.radius,
+                                                    effective_youngs_modulus(material), speed);
     EXPECT_NEAR(impact.restitution, 1.0, 0.01);
     // Counted in whole steps: within two steps of the analytic duration.
     EXPECT_NEAR(impact.contact_time, expected_time, 2.0 * table2_settings().time_step);
@@ -289,11 +296,12 @@ TEST(EngineContacts, ContactForcesSumToZero) {
         for (int b = 0; b < 6; ++b)
             for (int c = 0; c < 3; ++c) {
                 const Vec3 axis = normalized(Vec3{unit(rng), unit(rng), unit(rng)});
-                simulation.add_particle(shape,
-                                        {{spacing * (a + 0.5), spacing * (b + 0.5), 0.1 + spacing * c},
-                                         quat_from_z_to(axis)},
-                                        {0.01 * unit(rng), 0.01 * unit(rng), 0.01 * unit(rng)},
-                                        {unit(rng), unit(rng), unit(rng)});
+                simulation.add_particle(
+                    shape,
+                    {{spacing * (a + 0.5), spacing * (b + 0.5), 0.1 + spacing * c},
+                     quat_from_z_to(axis)},
+                    {0.01 * unit(rng), 0.01 * unit(rng), 0.01 * unit(rng)},
+                    {unit(rng), unit(rng), unit(rng)});
             }
     simulation.compute_forces();
     ASSERT_GT(simulation.pair_contacts().size(), 40u);
@@ -378,10 +386,11 @@ TEST(EngineDeterminism, OneAndTwoThreadsGiveIdenticalBits) {
     const std::size_t n = one.size();
     EXPECT_EQ(std::memcmp(one.positions().data(), two.positions().data(), n * sizeof(Vec3)), 0);
     EXPECT_EQ(std::memcmp(one.velocities().data(), two.velocities().data(), n * sizeof(Vec3)), 0);
-    EXPECT_EQ(std::memcmp(one.orientations().data(), two.orientations().data(), n * sizeof(Quat)), 0);
-    EXPECT_EQ(std::memcmp(one.angular_momenta().data(), two.angular_momenta().data(),
-                          n * sizeof(Vec3)),
+    EXPECT_EQ(std::memcmp(one.orientations().data(), two.orientations().data(), n * sizeof(Quat)),
               0);
+    EXPECT_EQ(
+        std::memcmp(one.angular_momenta().data(), two.angular_momenta().data(), n * sizeof(Vec3)),
+        0);
     EXPECT_EQ(io::packing_csv(one), io::packing_csv(two));
     EXPECT_EQ(io::contacts_csv(one), io::contacts_csv(two));
 }
@@ -405,7 +414,8 @@ TEST(EngineDeterminism, SeparationCacheDoesNotChangeTheBits) {
     EXPECT_EQ(plain.timings().cached_separations, 0);
     ASSERT_GT(cached.pair_contacts().size(), 0u);
     const std::size_t n = cached.size();
-    EXPECT_EQ(std::memcmp(cached.positions().data(), plain.positions().data(), n * sizeof(Vec3)), 0);
+    EXPECT_EQ(std::memcmp(cached.positions().data(), plain.positions().data(), n * sizeof(Vec3)),
+              0);
     EXPECT_EQ(std::memcmp(cached.angular_momenta().data(), plain.angular_momenta().data(),
                           n * sizeof(Vec3)),
               0);
@@ -442,8 +452,8 @@ TEST(EngineDeterminism, SkinDoesNotChangeTheBits) {
     EXPECT_GT(chosen.state().skin, narrow.state().skin);
     const std::size_t n = chosen.size();
     for (const Simulation* other : {&wide, &narrow}) {
-        EXPECT_EQ(std::memcmp(chosen.positions().data(), other->positions().data(), n * sizeof(Vec3)),
-                  0);
+        EXPECT_EQ(
+            std::memcmp(chosen.positions().data(), other->positions().data(), n * sizeof(Vec3)), 0);
         EXPECT_EQ(std::memcmp(chosen.angular_momenta().data(), other->angular_momenta().data(),
                               n * sizeof(Vec3)),
                   0);
@@ -554,7 +564,8 @@ TEST(EngineSettling, RestingBodySettlesAfterWindowAndHoldTime) {
     ASSERT_EQ(summary.reason, StopReason::settled);
     const double dt = simulation.settings().time_step;
     const auto window = std::llround(0.2 * simulation.settings().hold_time / dt);
-    const auto hold = static_cast<std::int64_t>(std::ceil(simulation.settings().hold_time / dt - 1e-9));
+    const auto hold =
+        static_cast<std::int64_t>(std::ceil(simulation.settings().hold_time / dt - 1e-9));
     EXPECT_NEAR(static_cast<double>(summary.total_steps), static_cast<double>(window + hold), 1.0);
     EXPECT_NE(simulation.settling_criterion().find("averaged over the last"), std::string::npos);
     // Restored from the settled state, the run is finished: no further step.
@@ -661,14 +672,18 @@ TEST(EngineDeterminism, LocalDampingKeepsThreadAndResumeBits) {
 // settling (docs/contact_point.md).
 TEST(EngineNarrowPhase, ContactPointIsContinuousUnderATinyMove) {
     const Cylinder shape{0.005, 0.01};
-    const Pose i0{{0.039015479483778696, 0.012552016642365785, 0.032132436356598924},
-                  {0.83402787433090209, 0.15649954356743653, -0.47077726465004843, 0.24140042417294791}};
-    const Pose j0{{0.045859364476817703, 0.020472290220273952, 0.029651042798285281},
-                  {0.27918520363722166, 0.35075034188060494, -0.83507754687952707, -0.31886566205590899}};
-    const Pose i1{{0.03901531331934037, 0.012552087138909642, 0.032132239072094462},
-                  {0.83401263841058759, 0.15645449256694319, -0.47082494586427237, 0.2413892729160429}};
-    const Pose j1{{0.045859379173665053, 0.020472131508074282, 0.029650981840179433},
-                  {0.27921480237997459, 0.35073721207854541, -0.83507345260953014, -0.31886491017683305}};
+    const Pose i0{
+        {0.039015479483778696, 0.012552016642365785, 0.032132436356598924},
+        {0.83402787433090209, 0.15649954356743653, -0.47077726465004843, 0.24140042417294791}};
+    const Pose j0{
+        {0.045859364476817703, 0.020472290220273952, 0.029651042798285281},
+        {0.27918520363722166, 0.35075034188060494, -0.83507754687952707, -0.31886566205590899}};
+    const Pose i1{
+        {0.03901531331934037, 0.012552087138909642, 0.032132239072094462},
+        {0.83401263841058759, 0.15645449256694319, -0.47082494586427237, 0.2413892729160429}};
+    const Pose j1{
+        {0.045859379173665053, 0.020472131508074282, 0.029650981840179433},
+        {0.27921480237997459, 0.35073721207854541, -0.83507345260953014, -0.31886491017683305}};
     const ContactGeometry before = collide(shape, i0, shape, j0);
     const ContactGeometry after = collide(shape, i1, shape, j1);
     ASSERT_TRUE(before.touching && after.touching);

@@ -89,7 +89,8 @@ TEST(Frames, BodyWorldRoundTrip) {
 }
 
 TEST(OrthonormalBasis, IsOrthonormalForAnyAxis) {
-    const Vec3 axes[] = {{0, 0, 1}, {0, 0, -1}, normalized(Vec3{1, 1, -1e-9}), normalized(Vec3{3, -4, 12})};
+    const Vec3 axes[] = {
+        {0, 0, 1}, {0, 0, -1}, normalized(Vec3{1, 1, -1e-9}), normalized(Vec3{3, -4, 12})};
     for (const Vec3& a : axes) {
         Vec3 u, v;
         orthonormal_basis(a, u, v);

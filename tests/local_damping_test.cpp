@@ -57,7 +57,8 @@ TEST(LocalDamping, LinearOscillatorLosesTheClosedFormAmplitudePerHalfSwing) {
         const double half_period = 0.5 * std::numbers::pi / omega *
                                    (1.0 / std::sqrt(1.0 - alpha) + 1.0 / std::sqrt(1.0 + alpha));
         for (std::size_t n = 1; n < turning.size(); ++n) {
-            EXPECT_NEAR(turning[n] / turning[n - 1], ratio, 2e-3) << "alpha " << alpha << " n " << n;
+            EXPECT_NEAR(turning[n] / turning[n - 1], ratio, 2e-3)
+                << "alpha " << alpha << " n " << n;
             EXPECT_NEAR(turning_time[n] - turning_time[n - 1], half_period, 2e-3 * half_period)
                 << "alpha " << alpha << " n " << n;
         }

@@ -11,8 +11,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <mutex>
 #include <numbers>
 #include <ostream>
@@ -26,7 +26,9 @@
 
 namespace cylpack::testing {
 // Lets gtest print the family by name instead of "1-byte object <05>".
-void PrintTo(PairFamily family, std::ostream* out) { *out << family_name(family); }
+void PrintTo(PairFamily family, std::ostream* out) {
+    *out << family_name(family);
+}
 }  // namespace cylpack::testing
 
 namespace cylpack {
@@ -64,7 +66,9 @@ ReferenceContact reference_of(const testing::CylinderPair& p) {
 }
 
 // The pair as one row of `cylpack contact` input, to replay a failure.
-std::string pose_row(const GeneratedPair& g) { return testing::contact_input_row(g.index, g.pair); }
+std::string pose_row(const GeneratedPair& g) {
+    return testing::contact_input_row(g.index, g.pair);
+}
 
 std::string vec_text(Vec3 v) {
     char text[128];
@@ -581,9 +585,9 @@ TEST_P(NarrowPhaseFamily, SeparationHintNeverChangesTheResult) {
                           std::memcmp(&a.normal, &b.normal, sizeof a.normal) == 0 &&
                           std::memcmp(&a.point, &b.point, sizeof a.point) == 0;
         if (!same && differing++ < 5)
-            ADD_FAILURE() << name() << " pair " << o.generated.index << ": touching "
-                          << a.touching << " vs " << b.touching << ", overlap " << a.overlap
-                          << " vs " << b.overlap;
+            ADD_FAILURE() << name() << " pair " << o.generated.index << ": touching " << a.touching
+                          << " vs " << b.touching << ", overlap " << a.overlap << " vs "
+                          << b.overlap;
     }
     EXPECT_EQ(differing, 0u) << name();
     EXPECT_GT(used, 0u) << name();

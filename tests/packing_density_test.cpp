@@ -87,7 +87,8 @@ TEST(PackingDensity, DefaultSlabRunsFromTwoToHmaxMinusTwoDiameters) {
     const double a = 0.0085, period = 0.0113, gap = 0.0007;
     const Bed bed = vertical_lattice(c, a, period, 3, 20, gap);
     const PackingDensity result = packing_density(bed.shapes, bed.poses, bed.width_x, bed.width_y);
-    const double d_p = std::cbrt(4.0 * c.radius * c.radius * c.length);  // the paper's d_p: D^2 L = d_p^3
+    const double d_p =
+        std::cbrt(4.0 * c.radius * c.radius * c.length);  // the paper's d_p: D^2 L = d_p^3
     const double top = gap + 19 * period + c.length;
     EXPECT_NEAR(result.equivalent_diameter, d_p, 1e-15);
     EXPECT_NEAR(result.bed_top, top, 1e-15);
@@ -144,7 +145,8 @@ TEST(PackingDensity, ProfileOfAVerticalLatticeMatchesTheLayers) {
     const Bed bed = vertical_lattice(c, a, period, 2, 6, gap);
     const std::vector<DensityBin> profile =
         density_profile(bed.shapes, bed.poses, bed.width_x, bed.width_y);
-    const double d_p = std::cbrt(4.0 * c.radius * c.radius * c.length);  // the paper's d_p: D^2 L = d_p^3
+    const double d_p =
+        std::cbrt(4.0 * c.radius * c.radius * c.length);  // the paper's d_p: D^2 L = d_p^3
     const double width = 0.25 * d_p;
     const double top = gap + 5 * period + c.length;
     ASSERT_EQ(profile.size(), static_cast<std::size_t>(std::ceil(top / width)));

@@ -28,7 +28,9 @@ std::string read_file(const std::filesystem::path& path) {
     return text.str();
 }
 
-std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
+std::string first_line(const std::string& text) {
+    return text.substr(0, text.find('\n'));
+}
 
 std::filesystem::path fresh_directory(const std::string& name) {
     const auto directory = std::filesystem::temp_directory_path() / ("cylpack_pour_test_" + name);
@@ -45,10 +47,12 @@ int run(const std::string& arguments, const std::filesystem::path& log) {
 TEST(PourCommand, TinyRunWritesTheRunDirectory) {
     const auto directory = fresh_directory("tiny");
     const auto log = directory.string() + ".out";
-    const int status = run("--set particles.count=30 --set box.width_x=0.05 --set box.width_y=0.05 "
-                           "--set box.height=0.1 --set run.max_steps=200 --set output.frame_interval=0.01 "
-                           "--threads 2 --seed 5 --out " + directory.string(),
-                           log);
+    const int status =
+        run("--set particles.count=30 --set box.width_x=0.05 --set box.width_y=0.05 "
+            "--set box.height=0.1 --set run.max_steps=200 --set output.frame_interval=0.01 "
+            "--threads 2 --seed 5 --out " +
+                directory.string(),
+            log);
     ASSERT_EQ(status, 0) << read_file(log);
     EXPECT_EQ(first_line(read_file(directory / "packing.csv")),
               "id,x,y,z,qw,qx,qy,qz,R,L,vx,vy,vz,wx,wy,wz");
@@ -72,9 +76,8 @@ TEST(PourCommand, TinyRunWritesTheRunDirectory) {
     const std::string revision = summary["source_revision"].get<std::string>();
     EXPECT_FALSE(revision.empty());
     const auto version_log = directory.string() + ".version";
-    ASSERT_EQ(WEXITSTATUS(std::system((std::string(CYLPACK_BINARY) + " --version > " +
-                                       version_log + " 2>&1")
-                                          .c_str())),
+    ASSERT_EQ(WEXITSTATUS(std::system(
+                  (std::string(CYLPACK_BINARY) + " --version > " + version_log + " 2>&1").c_str())),
               0);
     EXPECT_EQ(first_line(read_file(version_log)),
               "cylpack " CYLPACK_VERSION ", source revision " + revision);
@@ -229,7 +232,8 @@ TEST(PourCommand, ParticlesThatDoNotFitAreRefused) {
     const auto directory = fresh_directory("crowded");
     const auto log = directory.string() + ".out";
     EXPECT_EQ(run("--set particles.count=150 --set box.width_x=0.05 --set box.width_y=0.05 "
-                  "--set box.height=0.1 --out " + directory.string(),
+                  "--set box.height=0.1 --out " +
+                      directory.string(),
                   log),
               1);
     EXPECT_NE(read_file(log).find("of 150 particles"), std::string::npos) << read_file(log);
@@ -243,7 +247,8 @@ TEST(PourCommand, CountBeyondTheAvailableMemoryIsRefusedWithBothNumbers) {
     const auto directory = fresh_directory("too_many");
     const auto log = directory.string() + ".out";
     EXPECT_EQ(run("--set particles.count=1000000000 --set box.width_x=20 --set box.width_y=20 "
-                  "--set box.height=10 --out " + directory.string(),
+                  "--set box.height=10 --out " +
+                      directory.string(),
                   log),
               2);
     const std::string text = read_file(log);
@@ -297,7 +302,8 @@ TEST(PourCommand, DiskFullDuringTheAnalysisFailsThePourAndLeavesNothingPartial) 
     const auto log = directory.string() + ".out";
     EXPECT_EQ(run("--set particles.count=60 --set box.width_x=0.035 --set box.width_y=0.035 "
                   "--set box.height=0.3 --set run.max_time=0.5 --set output.vtk_frames=false "
-                  "--threads 1 --no-report --out " + directory.string(),
+                  "--threads 1 --no-report --out " +
+                      directory.string(),
                   log),
               1)
         << read_file(log);
@@ -338,7 +344,8 @@ TEST(PourCommand, DiskFullDuringTheReportFailsThePourAndSaysSo) {
     const auto log = directory.string() + ".out";
     EXPECT_EQ(run("--set particles.count=60 --set box.width_x=0.035 --set box.width_y=0.035 "
                   "--set box.height=0.3 --set run.max_time=0.5 --set output.vtk_frames=false "
-                  "--threads 1 --out " + directory.string(),
+                  "--threads 1 --out " +
+                      directory.string(),
                   log),
               1)
         << read_file(log);
@@ -347,10 +354,10 @@ TEST(PourCommand, DiskFullDuringTheReportFailsThePourAndSaysSo) {
         << summary.dump(2);
     EXPECT_FALSE(summary.contains("analysis_error"));
     // The report script's own line goes to the pour's stderr (report.py writes it there).
-    EXPECT_NE(read_file(log).find("cannot write " +
-                                  (directory / "report" / "bed_side.pov.tmp").string() +
-                                  ": No space left on device"),
-              std::string::npos)
+    EXPECT_NE(
+        read_file(log).find("cannot write " + (directory / "report" / "bed_side.pov.tmp").string() +
+                            ": No space left on device"),
+        std::string::npos)
         << read_file(log);
     EXPECT_TRUE(std::filesystem::exists(directory / "analysis.json"));
     EXPECT_FALSE(std::filesystem::exists(directory / "report" / "bed_side.pov.tmp"));
@@ -369,7 +376,8 @@ TEST(PourCommand, DiskFullLeavesNoTemporaryCheckpointOrContacts) {
         const auto log = directory.string() + ".out";
         EXPECT_EQ(run("--set particles.count=30 --set box.width_x=0.05 --set box.width_y=0.05 "
                       "--set box.height=0.1 --set run.max_steps=200 --threads 1 --no-analysis "
-                      "--out " + directory.string(),
+                      "--out " +
+                          directory.string(),
                       log),
                   1)
             << read_file(log);
@@ -394,19 +402,37 @@ TEST(PourCommand, DiskFullLeavesNoTemporaryCheckpointOrContacts) {
 // SIGKILL, the first pour leaves no lock behind: a third pour into the directory then runs.
 TEST(PourCommand, SecondPourIntoTheSameDirectoryIsRefused) {
     const auto directory = fresh_directory("locked");
-    const std::string small = "--set particles.count=30 --set box.width_x=0.05 "
-                              "--set box.width_y=0.05 --set box.height=0.1 --no-analysis "
-                              "--set output.vtk_frames=false --set output.surface_mesh=false "
-                              "--set run.checkpoint_interval=0 ";
+    const std::string small =
+        "--set particles.count=30 --set box.width_x=0.05 "
+        "--set box.width_y=0.05 --set box.height=0.1 --no-analysis "
+        "--set output.vtk_frames=false --set output.surface_mesh=false "
+        "--set run.checkpoint_interval=0 ";
     // Runs until killed: no bed comes to rest below 1e-300 m g d_p, and 1000 s is hours of steps.
-    const pid_t first = cylpack::testing::start_in_background(
-        CYLPACK_BINARY,
-        {"pour", "--set", "particles.count=30", "--set", "box.width_x=0.05", "--set",
-         "box.width_y=0.05", "--set", "box.height=0.1", "--no-analysis", "--set",
-         "output.vtk_frames=false", "--set", "output.surface_mesh=false", "--set",
-         "run.checkpoint_interval=0", "--set", "run.max_time=1000", "--set",
-         "settling.kinetic_energy_threshold=1e-300", "--out", directory.string()},
-        directory.string() + ".first");
+    const pid_t first =
+        cylpack::testing::start_in_background(CYLPACK_BINARY,
+                                              {"pour",
+                                               "--set",
+                                               "particles.count=30",
+                                               "--set",
+                                               "box.width_x=0.05",
+                                               "--set",
+                                               "box.width_y=0.05",
+                                               "--set",
+                                               "box.height=0.1",
+                                               "--no-analysis",
+                                               "--set",
+                                               "output.vtk_frames=false",
+                                               "--set",
+                                               "output.surface_mesh=false",
+                                               "--set",
+                                               "run.checkpoint_interval=0",
+                                               "--set",
+                                               "run.max_time=1000",
+                                               "--set",
+                                               "settling.kinetic_energy_threshold=1e-300",
+                                               "--out",
+                                               directory.string()},
+                                              directory.string() + ".first");
     ASSERT_GT(first, 0);
     // The first pour holds the lock before it writes config.toml.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -448,15 +474,18 @@ std::vector<std::string> listing(const std::filesystem::path& directory) {
 // A finished run in --out is refused without --force (exit 2, naming summary.json), and with
 // --force replaced by a run whose directory holds exactly what the same pour writes into an empty
 // directory, plus the user's own files, which stay. The independent truth is that fresh pour's
-// listing and packing.csv: the earlier run wrote dozens of frames, the analysis and a report where the
-// new one writes 2 frames and no analysis, so any file of the old run left behind shows as extra.
+// listing and packing.csv: the earlier run wrote dozens of frames, the analysis and a report where
+// the new one writes 2 frames and no analysis, so any file of the old run left behind shows as
+// extra.
 TEST(PourCommand, FinishedRunIsReplacedOnlyWithForceAndOnlyItsFilesGo) {
     const auto directory = fresh_directory("force");
     const auto reference = fresh_directory("force_reference");
-    const std::string small = "--set particles.count=30 --set box.width_x=0.05 "
-                              "--set box.width_y=0.05 --set box.height=0.1 --threads 1 ";
-    const std::string old_run = small + "--seed 3 --set run.max_steps=250 --no-report "
-                                        "--set output.frame_interval=0.0005 --out ";
+    const std::string small =
+        "--set particles.count=30 --set box.width_x=0.05 "
+        "--set box.width_y=0.05 --set box.height=0.1 --threads 1 ";
+    const std::string old_run = small +
+                                "--seed 3 --set run.max_steps=250 --no-report "
+                                "--set output.frame_interval=0.0005 --out ";
     const std::string new_run = small + "--seed 4 --set run.max_steps=150 --no-analysis --out ";
     ASSERT_EQ(run(old_run + directory.string(), directory.string() + ".old"), 0)
         << read_file(directory.string() + ".old");
@@ -513,7 +542,8 @@ TEST(PourCommand, StoppedRunRecordsTheContactsItLists) {
     const auto log = directory.string() + ".out";
     EXPECT_NE(run("--set particles.count=200 --set box.width_x=0.06 --set box.width_y=0.06 "
                   "--set box.height=0.5 --set insertion.initial_speed=60 --threads 1 "
-                  "--no-analysis --out " + directory.string(),
+                  "--no-analysis --out " +
+                      directory.string(),
                   log),
               0);
     const auto summary = nlohmann::json::parse(read_file(directory / "summary.json"));
@@ -522,7 +552,8 @@ TEST(PourCommand, StoppedRunRecordsTheContactsItLists) {
     std::istringstream rows(read_file(directory / "contacts.csv"));
     std::string line;
     std::getline(rows, line);  // the header
-    while (std::getline(rows, line)) ++(line.find(",-1,wall,") != std::string::npos ? walls : pairs);
+    while (std::getline(rows, line))
+        ++(line.find(",-1,wall,") != std::string::npos ? walls : pairs);
     EXPECT_GT(pairs, 0u);
     EXPECT_EQ(summary["pair_contacts"].get<std::size_t>(), pairs);
     EXPECT_EQ(summary["wall_contacts"].get<std::size_t>(), walls);
@@ -539,8 +570,8 @@ TEST(PourCommand, RunawayNamesCheckpointBinOnlyWhenItExists) {
     for (const bool every_step : {false, true}) {
         const auto directory = fresh_directory(every_step ? "runaway_checkpoints" : "runaway");
         const auto log = directory.string() + ".out";
-        EXPECT_NE(run(runaway + "--set run.checkpoint_interval=" +
-                          (every_step ? "1e-6" : "0.1") + " --out " + directory.string(),
+        EXPECT_NE(run(runaway + "--set run.checkpoint_interval=" + (every_step ? "1e-6" : "0.1") +
+                          " --out " + directory.string(),
                       log),
                   0);
         const std::string text = read_file(log);
@@ -551,9 +582,9 @@ TEST(PourCommand, RunawayNamesCheckpointBinOnlyWhenItExists) {
             << text;
         const auto checkpoint = directory / "checkpoint.bin";
         EXPECT_EQ(std::filesystem::exists(checkpoint), every_step);
-        EXPECT_EQ(text.find(checkpoint.string() + " keeps the last good state") !=
-                      std::string::npos,
-                  every_step)
+        EXPECT_EQ(
+            text.find(checkpoint.string() + " keeps the last good state") != std::string::npos,
+            every_step)
             << text;
         if (!every_step) {
             EXPECT_NE(text.find("no checkpoint was written before it"), std::string::npos) << text;

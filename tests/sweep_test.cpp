@@ -439,13 +439,14 @@ TEST(SweepAggregate, FailedCasesAreListedWithTheirState) {
     const fs::path d = fresh_directory("aggregate_failed");
     write_fake_case(d / "ar0.5", 0.60, 6.0, 3, "settled", 10);
     fs::create_directories(d / "ar0.5_r1");
-    write_text(d / "ar0.5_r1" / "summary.json",
-               R"({"settle_reason": "error", "error": "NaN", "steps": 3, "source_revision": "r1"})");
+    write_text(
+        d / "ar0.5_r1" / "summary.json",
+        R"({"settle_reason": "error", "error": "NaN", "steps": 3, "source_revision": "r1"})");
     fs::create_directories(d / "ar2.0");  // a pour that ended without summary.json
-    std::vector<CaseScalars> cases{read_case_scalars(d / "ar0.5", 0.5, 0, 1),
-                                   failed_case_scalars(d / "ar0.5_r1", 0.5, 1, 7, "NaN"),
-                                   failed_case_scalars(d / "ar2.0", 2.0, 0, 1,
-                                                       "pour: exit status 1")};
+    std::vector<CaseScalars> cases{
+        read_case_scalars(d / "ar0.5", 0.5, 0, 1),
+        failed_case_scalars(d / "ar0.5_r1", 0.5, 1, 7, "NaN"),
+        failed_case_scalars(d / "ar2.0", 2.0, 0, 1, "pour: exit status 1")};
     const auto table = cylpack::io::parse_csv(sweep_csv(cases));
     ASSERT_EQ(table.rows.size(), 2u);
     EXPECT_EQ(field(table, 0, "aspect_ratio"), 0.5);
@@ -512,7 +513,8 @@ TEST(SweepCommand, TinySweepRunsResumesAndReports) {
         ASSERT_NE(threads_at, std::string::npos) << log;
         const std::size_t number_at = log.rfind(' ', threads_at - 1) + 1;
         const std::string threads = log.substr(number_at, threads_at - number_at);
-        EXPECT_NE(log.find(" s, " + threads + " threads\n"), std::string::npos) << threads << "\n" << log;
+        EXPECT_NE(log.find(" s, " + threads + " threads\n"), std::string::npos) << threads << "\n"
+                                                                                << log;
     }
     const auto table = cylpack::io::parse_csv(read_text(out / "sweep.csv"));
     ASSERT_EQ(table.rows.size(), 2u);
@@ -614,8 +616,8 @@ TEST(SweepCommand, ReplicasBeyondThePlanFoundDoneAreCounted) {
     SweepSettings settings;
     settings.aspect_ratios = {1.0};
     settings.replicas = 3;
-    for (const char* set : {"particles.count=60", "box.width_x=0.035", "box.width_y=0.035",
-                            "box.height=0.25"})
+    for (const char* set :
+         {"particles.count=60", "box.width_x=0.035", "box.width_y=0.035", "box.height=0.25"})
         settings.overrides.push_back({set, std::string("--set ") + set});
     const SweepPlan plan = plan_sweep(settings);
     ASSERT_EQ(plan.cases.size(), 3u);
@@ -632,13 +634,13 @@ TEST(SweepCommand, ReplicasBeyondThePlanFoundDoneAreCounted) {
     write_case("ar1.0_r2", plan.cases[0].config, 0.70);  // replica 0's seed: another config
     fs::create_directories(out / "ar1.0_r4");
     write_text(out / "ar1.0_r4" / "checkpoint.bin", "x");  // not done
-    write_case("ar1.0_r01", plan.cases[1].config, 0.70);  // no case's name
-    write_case("ar2.0_r1", plan.cases[1].config, 0.70);   // an L/D not in the sweep
+    write_case("ar1.0_r01", plan.cases[1].config, 0.70);   // no case's name
+    write_case("ar2.0_r1", plan.cases[1].config, 0.70);    // an L/D not in the sweep
 
-    const auto r = run_captured(CYLPACK_BINARY,
-                                "sweep --aspect-ratios 1 " + tiny_sets + "--no-report --out '" +
-                                    out.string() + "'",
-                                out.string() + "_capture");
+    const auto r = run_captured(
+        CYLPACK_BINARY,
+        "sweep --aspect-ratios 1 " + tiny_sets + "--no-report --out '" + out.string() + "'",
+        out.string() + "_capture");
     ASSERT_EQ(r.status, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("1 done, 0 to run"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("1 more replica found done in " + out.string() +
@@ -715,9 +717,9 @@ TEST(SweepCommand, FailedCasesAreInBothTables) {
     const fs::path out = fresh_directory("failed_tables") / "sweep";
     SweepSettings settings;
     settings.aspect_ratios = {0.5, 1.0};
-    for (const char* set : {"particles.count=60", "box.width_x=0.035", "box.width_y=0.035",
-                            "box.height=0.25", "run.max_time=0.35", "output.vtk_frames=false",
-                            "run.checkpoint_interval=0.1"})
+    for (const char* set :
+         {"particles.count=60", "box.width_x=0.035", "box.width_y=0.035", "box.height=0.25",
+          "run.max_time=0.35", "output.vtk_frames=false", "run.checkpoint_interval=0.1"})
         settings.overrides.push_back({set, std::string("--set ") + set});
     const SweepPlan plan = plan_sweep(settings);
     ASSERT_EQ(plan.cases.size(), 2u);
@@ -757,10 +759,10 @@ TEST(SweepCommand, FreshCaseWithLeftoversIsPouredAgain) {
     write_text(out / "ar1.0" / "summary.json", "{\"settle_reason\": \"sett");
     write_text(out / "ar1.0" / "frames" / "particles_000099.vtp", "old frame");
     write_text(out / "ar1.0" / "notes.txt", "mine");
-    const auto r = run_captured(CYLPACK_BINARY,
-                                "sweep --aspect-ratios 1 " + tiny_sets + "--no-report --out '" +
-                                    out.string() + "'",
-                                out.string() + "_capture");
+    const auto r = run_captured(
+        CYLPACK_BINARY,
+        "sweep --aspect-ratios 1 " + tiny_sets + "--no-report --out '" + out.string() + "'",
+        out.string() + "_capture");
     ASSERT_EQ(r.status, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("0 done, 1 to run"), std::string::npos) << r.out;
     EXPECT_TRUE(fs::exists(out / "ar1.0" / "analysis.json"));

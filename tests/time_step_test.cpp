@@ -116,11 +116,11 @@ TEST(Estimate, PaperDropGoesDeep) {
     EXPECT_LT(estimate.wall_impact_overlap / 0.01, 0.25);
     // Against the wall m* and R* double: 2^(1/5) deeper than particle on particle.
     const double mass = paper_material().density * volume(shape);
-    EXPECT_NEAR(estimate.wall_impact_overlap /
-                    hertz_max_overlap(0.5 * mass, 0.5 * shape.radius,
-                                      effective_youngs_modulus(paper_material()),
-                                      estimate.impact_velocity),
-                std::pow(2.0, 0.2), 1e-12);
+    EXPECT_NEAR(
+        estimate.wall_impact_overlap / hertz_max_overlap(0.5 * mass, 0.5 * shape.radius,
+                                                         effective_youngs_modulus(paper_material()),
+                                                         estimate.impact_velocity),
+        std::pow(2.0, 0.2), 1e-12);
 }
 
 TEST(Estimate, PaperThinDiskCase) {

@@ -112,13 +112,15 @@ ScenarioFractions scenario_fractions(std::span<const ContactRecord> contacts, Sl
     return f;
 }
 
-std::vector<std::optional<double>> mean_coordination_within_gaps(
-    std::span<const Cylinder> shapes, std::span<const Pose> poses, double width_x, double width_y,
-    Slab slab, std::span<const double> gaps) {
+std::vector<std::optional<double>> mean_coordination_within_gaps(std::span<const Cylinder> shapes,
+                                                                 std::span<const Pose> poses,
+                                                                 double width_x, double width_y,
+                                                                 Slab slab,
+                                                                 std::span<const double> gaps) {
     if (shapes.size() != poses.size())
-        throw std::invalid_argument("mean_coordination_within_gaps: " +
-                                    std::to_string(shapes.size()) + " shapes for " +
-                                    std::to_string(poses.size()) + " poses");
+        throw std::invalid_argument(
+            "mean_coordination_within_gaps: " + std::to_string(shapes.size()) + " shapes for " +
+            std::to_string(poses.size()) + " poses");
     const std::size_t n = poses.size();
     const auto grown = [&](std::size_t k, double gap) {
         return Cylinder{shapes[k].radius + 0.5 * gap, shapes[k].length + gap};

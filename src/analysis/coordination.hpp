@@ -66,8 +66,9 @@ ScenarioFractions scenario_fractions(std::span<const ContactRecord> contacts, Sl
 // lies in the slab, as coordination_statistics. gap 0 counts what the narrow phase counts in the
 // packing as it stands. Throws std::invalid_argument for a negative gap or mismatched sizes.
 std::vector<std::optional<double>> mean_coordination_within_gaps(std::span<const Cylinder> shapes,
-                                                  std::span<const Pose> poses, double width_x,
-                                                  double width_y, Slab slab,
-                                                  std::span<const double> gaps);
+                                                                 std::span<const Pose> poses,
+                                                                 double width_x, double width_y,
+                                                                 Slab slab,
+                                                                 std::span<const double> gaps);
 
 }  // namespace cylpack::analysis

@@ -221,7 +221,8 @@ std::string result_record(const Pair& pair, const ContactGeometry& contact, bool
     } else {
         fields.insert(fields.end(), {"0", "0", "0", "0", "0", "0", "0", "0", "none"});
     }
-    if (with_factor) fields.push_back(contact.touching ? io::format_number(contact.force_factor) : "1");
+    if (with_factor)
+        fields.push_back(contact.touching ? io::format_number(contact.force_factor) : "1");
     std::ostringstream out;
     io::write_csv_record(out, fields);
     return out.str();

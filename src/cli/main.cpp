@@ -1,6 +1,5 @@
 // Entry point of the cylpack command: parses the command line and runs one subcommand.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <new>
 #include <string>

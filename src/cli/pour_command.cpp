@@ -13,9 +13,9 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <string>
 #include <string_view>
 #include <variant>
-#include <string>
 #include <vector>
 
 #include "cli/commands.hpp"
@@ -53,8 +53,8 @@ struct PourOptions {
 // tangential history) and 400 bytes of the contacts.csv row built in memory, with 3 contacts
 // per particle: a mean coordination number of 6, counted once per pair (the regression
 // packing of 300 cylinders at L/D = 1 settles at a mean of 5.94, CHANGELOG.md).
-constexpr double memory_per_particle = 1024.0;          // bytes
-constexpr double expected_contacts_per_particle = 3.0;  // pairs, CN / 2
+constexpr double memory_per_particle = 1024.0;                            // bytes
+constexpr double expected_contacts_per_particle = 3.0;                    // pairs, CN / 2
 constexpr double memory_per_contact = 2.0 * sizeof(PairContact) + 400.0;  // bytes
 double estimated_pour_memory(std::int64_t count) {
     return static_cast<double>(count) *
@@ -81,8 +81,8 @@ void log_lines(io::RunLog& log, const std::string& text) {
 // The analysis and report at the end of a run (output.analysis, output.report, --no-report,
 // --no-analysis). The run's files are written before this. A part that was asked for and
 // failed (a file that cannot be written, the report script failing or not found) is returned
-// with what failed (both fields empty when none did): the pour then exits 1. A bed too low for the analysis's slab, or a missing
-// matplotlib or povray, is a warning in the log only.
+// with what failed (both fields empty when none did): the pour then exits 1. A bed too low for the
+// analysis's slab, or a missing matplotlib or povray, is a warning in the log only.
 struct PostprocessingFailure {
     std::string analysis;  // why the analysis failed, "" when it did not
     std::string report;    // why the report failed, "" when it did not
@@ -228,7 +228,8 @@ std::optional<Resumed> load_resume(const PourOptions& options,
     for (const std::string& assignment : overrides) {
         if (resumable_override(assignment)) continue;
         std::string allowed;
-        for (std::string_view k : resumable_keys) allowed += (allowed.empty() ? "" : ", ") + std::string(k);
+        for (std::string_view k : resumable_keys)
+            allowed += (allowed.empty() ? "" : ", ") + std::string(k);
         std::cerr << "cylpack pour: --resume: --set " << assignment
                   << " would change the physics of the run being continued; only " << allowed
                   << " may be set on resume\n";
@@ -285,7 +286,7 @@ int run_pour(const PourOptions& options) {
         }
     }
 
-    std::filesystem::path directory = resumed ? std::filesystem::path(options.resume)
+    std::filesystem::path directory = resumed                ? std::filesystem::path(options.resume)
                                       : !options.out.empty() ? std::filesystem::path(options.out)
                                       : !config.output.directory.empty()
                                           ? std::filesystem::path(config.output.directory)
@@ -323,8 +324,7 @@ int run_pour(const PourOptions& options) {
                           << "); give --force to replace it (the files cylpack wrote there are "
                              "removed first), or another --out\n";
             else
-                std::cerr << "cylpack pour: " << directory.string()
-                          << " holds an interrupted run ("
+                std::cerr << "cylpack pour: " << directory.string() << " holds an interrupted run ("
                           << (directory / io::checkpoint_file_name).string()
                           << ", no summary.json); continue it with `cylpack pour --resume "
                           << directory.string()
@@ -347,12 +347,12 @@ int run_pour(const PourOptions& options) {
     try {
         io::RunLog log(directory / "log.txt");
         const Cylinder shape = particle_shape(config.particles);
-        log.line(format("cylpack pour: %lld cylinders, L/D = %.6g (R = %.6g m, L = %.6g m), box "
-                        "%.6g x %.6g x %.6g m, seed %lld, output %s",
-                        static_cast<long long>(config.particles.count), config.particles.aspect_ratio,
-                        shape.radius, shape.length, config.box.width_x, config.box.width_y,
-                        config.box.height, static_cast<long long>(config.run.seed),
-                        directory.string().c_str()));
+        log.line(format(
+            "cylpack pour: %lld cylinders, L/D = %.6g (R = %.6g m, L = %.6g m), box "
+            "%.6g x %.6g x %.6g m, seed %lld, output %s",
+            static_cast<long long>(config.particles.count), config.particles.aspect_ratio,
+            shape.radius, shape.length, config.box.width_x, config.box.width_y, config.box.height,
+            static_cast<long long>(config.run.seed), directory.string().c_str()));
         log.line(format("cylpack %s, source revision %s", CYLPACK_VERSION, source_revision()));
         if (options.force)
             log.line(format("--force: removed %zu files of the earlier run in %s", removed,
@@ -363,11 +363,12 @@ int run_pour(const PourOptions& options) {
         description.restitution_unclipped =
             restitution_coefficient_unclipped(config.material.normal_damping);
         description.equivalent_diameter = config.particles.equivalent_diameter;
-        log.line(format("head-on restitution coefficient of this damping form (mu_n = %.6g): e = "
-                        "%.4f (force clipped at 0); the same damping without the clip, as "
-                        "LIGGGHTS/EDEM take it: e = %.4f",
-                        config.material.normal_damping, description.restitution,
-                        description.restitution_unclipped));
+        log.line(
+            format("head-on restitution coefficient of this damping form (mu_n = %.6g): e = "
+                   "%.4f (force clipped at 0); the same damping without the clip, as "
+                   "LIGGGHTS/EDEM take it: e = %.4f",
+                   config.material.normal_damping, description.restitution,
+                   description.restitution_unclipped));
         try {
             description.time_step = choose_time_step(config);
         } catch (const SetupError& e) {
@@ -379,22 +380,23 @@ int run_pour(const PourOptions& options) {
         }
         log.line(std::string("time step: ") + description.time_step.reason);
         if (description.time_step.warning)
-            log.line("warning: the time step is above the recommended one; results may be inaccurate");
+            log.line(
+                "warning: the time step is above the recommended one; results may be inaccurate");
 
         const double needed = estimated_pour_memory(config.particles.count);
         if (const std::optional<double> available = available_memory();
             available && needed > *available) {
-            log.line(format("cylpack pour: %s: particles.count = %lld needs about %.3g GB of "
-                            "memory (at least %.0f bytes a particle with its expected contacts), "
-                            "more than the %.3g GB available (MemAvailable in /proc/meminfo); "
-                            "lower particles.count",
-                            config_origin("particles.count",
-                                          resumed ? (directory / "config.toml").string()
-                                                  : options.case_file,
-                                          overrides)
-                                .c_str(),
-                            static_cast<long long>(config.particles.count), needed / 1e9,
-                            estimated_pour_memory(1), *available / 1e9));
+            log.line(format(
+                "cylpack pour: %s: particles.count = %lld needs about %.3g GB of "
+                "memory (at least %.0f bytes a particle with its expected contacts), "
+                "more than the %.3g GB available (MemAvailable in /proc/meminfo); "
+                "lower particles.count",
+                config_origin("particles.count",
+                              resumed ? (directory / "config.toml").string() : options.case_file,
+                              overrides)
+                    .c_str(),
+                static_cast<long long>(config.particles.count), needed / 1e9,
+                estimated_pour_memory(1), *available / 1e9));
             return exit_input_error;
         }
 
@@ -439,11 +441,12 @@ int run_pour(const PourOptions& options) {
                 return 1;
             }
         }
-        log.line(format("%s %zu particles; %d threads; until settled (%s), run.max_time = %.6g s "
-                        "or run.max_steps = %lld",
-                        resumed ? "restored" : "inserted", simulation.size(),
-                        simulation.thread_count(), simulation.settling_criterion().c_str(),
-                        config.run.max_time, static_cast<long long>(config.run.max_steps)));
+        log.line(
+            format("%s %zu particles; %d threads; until settled (%s), run.max_time = %.6g s "
+                   "or run.max_steps = %lld",
+                   resumed ? "restored" : "inserted", simulation.size(), simulation.thread_count(),
+                   simulation.settling_criterion().c_str(), config.run.max_time,
+                   static_cast<long long>(config.run.max_steps)));
 
         // VTK frames every output.frame_interval of simulated time, in whole steps. The config's
         // validation admits only the encodings that parse_vtk_encoding knows.
@@ -505,9 +508,9 @@ int run_pour(const PourOptions& options) {
         const auto write_checkpoint = [&](const Simulation& s, const std::filesystem::path& path) {
             const double session =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            io::write_checkpoint(path, io::Checkpoint{config_text,
-                                                      description.earlier_wall_time + session,
-                                                      s.state()});
+            io::write_checkpoint(
+                path,
+                io::Checkpoint{config_text, description.earlier_wall_time + session, s.state()});
         };
         auto last_refresh = start;
         const double percent = 0.01 * config.run.max_time;
@@ -556,13 +559,15 @@ int run_pour(const PourOptions& options) {
                 log.line("state at the stop written to " + at_error.string() + "; " +
                          checkpoint_path.string() + " keeps the last good state");
             else
-                log.line(format("state at the stop written to %s; no checkpoint was written "
-                                "before it (run.checkpoint_interval = %.6g s), so none holds an "
-                                "earlier state",
-                                at_error.string().c_str(), config.run.checkpoint_interval));
+                log.line(
+                    format("state at the stop written to %s; no checkpoint was written "
+                           "before it (run.checkpoint_interval = %.6g s), so none holds an "
+                           "earlier state",
+                           at_error.string().c_str(), config.run.checkpoint_interval));
         }
         if (status == 0 && checkpoint_every > 0) write_checkpoint(simulation, checkpoint_path);
-        if (series && status == 0 && simulation.step_count() % frame_every != 0) write_frame(simulation);
+        if (series && status == 0 && simulation.step_count() % frame_every != 0)
+            write_frame(simulation);
         // The packing as ParaView draws it best: each cylinder a closed triangle surface.
         if (config.output.surface_mesh)
             io::write_particle_surfaces_vtp(directory / "surfaces.vtp", frame_view(simulation),
@@ -574,15 +579,15 @@ int run_pour(const PourOptions& options) {
         io::write_file_atomic(directory / "summary.json",
                               io::summary_json(summary, description, simulation));
         if (status == 0) {
-            log.line(format("%s at t = %.6g s after %lld steps in %.3f s wall: %.1f steps/s, %.4g "
-                            "particle-steps/s; max overlap %.3e m (%.3e d_p); crude solid "
-                            "fraction %.4f",
-                            stop_reason_name(summary.reason), summary.simulated_time,
-                            static_cast<long long>(summary.total_steps), summary.wall_time,
-                            summary.steps_per_second, summary.particle_steps_per_second,
-                            summary.max_overlap,
-                            summary.max_overlap / config.particles.equivalent_diameter,
-                            io::crude_solid_fraction(simulation)));
+            log.line(format(
+                "%s at t = %.6g s after %lld steps in %.3f s wall: %.1f steps/s, %.4g "
+                "particle-steps/s; max overlap %.3e m (%.3e d_p); crude solid "
+                "fraction %.4f",
+                stop_reason_name(summary.reason), summary.simulated_time,
+                static_cast<long long>(summary.total_steps), summary.wall_time,
+                summary.steps_per_second, summary.particle_steps_per_second, summary.max_overlap,
+                summary.max_overlap / config.particles.equivalent_diameter,
+                io::crude_solid_fraction(simulation)));
             const PostprocessingFailure failed =
                 analyse_and_report(directory, config, options, log);
             if (!failed.analysis.empty() || !failed.report.empty()) {
@@ -626,7 +631,8 @@ void add_pour_command(CLI::App& app, int& exit_code) {
         "pour",
         "Pour cylinders into the periodic box until they settle; writes config.toml, "
         "packing.csv, contacts.csv, summary.json, log.txt and VTK frames into the run directory");
-    command->add_option("case", options->case_file, "TOML case file (default: the paper's Table 2)");
+    command->add_option("case", options->case_file,
+                        "TOML case file (default: the paper's Table 2)");
     add_set_option(*command, options->overrides);
     command->add_option("-o,--out", options->out, "Run directory (default runs/<UTC timestamp>)")
         ->type_name("DIR");
@@ -636,7 +642,8 @@ void add_pour_command(CLI::App& app, int& exit_code) {
         "--force", options->force,
         "Replace a run already in the --out directory (refused without it): first remove the files "
         "cylpack wrote there (config.toml, packing.csv, contacts.csv, summary.json, log.txt, "
-        "checkpoints, VTK files and frames/, the analysis files, report/'s pictures and pages), and "
+        "checkpoints, VTK files and frames/, the analysis files, report/'s pictures and pages), "
+        "and "
         "nothing else");
     command
         ->add_option("--resume", options->resume,

@@ -246,10 +246,9 @@ class Sweep {
                         text += (k ? "; " : "") + run.inspection.config_differences[k];
                     left_out.push_back(text + ")");
                 } else if (run.inspection.state != CaseState::done) {
-                    left_out.push_back(planned.name + ": " +
-                                       sweep::case_state_name(run.inspection.state) +
-                                       ", not done (run it with --replicas " +
-                                       std::to_string(replica + 1) + ")");
+                    left_out.push_back(
+                        planned.name + ": " + sweep::case_state_name(run.inspection.state) +
+                        ", not done (run it with --replicas " + std::to_string(replica + 1) + ")");
                 } else {
                     extra_plans_.push_back(std::move(planned));
                     run.plan = &extra_plans_.back();

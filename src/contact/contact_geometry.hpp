@@ -36,17 +36,28 @@ inline constexpr int scenario_count = 11;
 
 constexpr std::string_view scenario_name(Scenario s) {
     switch (s) {
-        case Scenario::none: return "none";
-        case Scenario::face_face: return "face-face";
-        case Scenario::face_band: return "face-band";
-        case Scenario::face_edge: return "face-edge";
-        case Scenario::band_band_parallel: return "band-band-parallel";
-        case Scenario::band_band_skewed: return "band-band-skewed";
-        case Scenario::band_edge: return "band-edge";
-        case Scenario::edge_edge: return "edge-edge";
-        case Scenario::face_plane: return "face-plane";
-        case Scenario::band_plane: return "band-plane";
-        case Scenario::edge_plane: return "edge-plane";
+        case Scenario::none:
+            return "none";
+        case Scenario::face_face:
+            return "face-face";
+        case Scenario::face_band:
+            return "face-band";
+        case Scenario::face_edge:
+            return "face-edge";
+        case Scenario::band_band_parallel:
+            return "band-band-parallel";
+        case Scenario::band_band_skewed:
+            return "band-band-skewed";
+        case Scenario::band_edge:
+            return "band-edge";
+        case Scenario::edge_edge:
+            return "edge-edge";
+        case Scenario::face_plane:
+            return "face-plane";
+        case Scenario::band_plane:
+            return "band-plane";
+        case Scenario::edge_plane:
+            return "edge-plane";
     }
     return "none";
 }

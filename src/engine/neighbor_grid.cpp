@@ -265,8 +265,9 @@ void NeighborGrid::build(const PeriodicBox& box, std::span<const Vec3> positions
     periods_y_.resize(count);
     const auto signed_count = static_cast<std::ptrdiff_t>(count);
     bool far_out = false;
-#pragma omp parallel for schedule(static) num_threads(team) reduction(|| : far_out) \
-    if (count > serial_below)
+#pragma omp parallel for schedule(static) num_threads(team) \
+    reduction(||                                            \
+              : far_out) if (count > serial_below)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
         Vec3 x = positions[p];
         double periods_x = 0.0, periods_y = 0.0;

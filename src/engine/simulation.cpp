@@ -11,8 +11,8 @@
 
 #include "contact/cylinder_cylinder.hpp"
 #include "contact/smoothed_contact.hpp"
-#include "model/local_damping.hpp"
 #include "io/config.hpp"
+#include "model/local_damping.hpp"
 
 namespace cylpack {
 namespace {
@@ -38,7 +38,9 @@ std::string format(const char* pattern, auto... values) {
     return buffer;
 }
 
-bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(Vec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 // Uniform double in [0, 1) from the top 53 bits: the same numbers for every standard library,
 // unlike std::uniform_real_distribution.
@@ -59,20 +61,23 @@ Vec3 random_unit_vector(std::mt19937_64& rng) {
 std::string impact_overlap_note(const TimeStepEstimate& e, const Cylinder& shape,
                                 double overlap_limit) {
     const double relative = e.wall_impact_overlap / smallest_dimension(shape);
-    return format("; an undamped Hertz impact on the floor at %.3g m/s overlaps %.3e m = %.2f of "
-                  "the smallest particle dimension (run.overlap_limit = %.2f%s)",
-                  e.impact_velocity, e.wall_impact_overlap, relative, overlap_limit,
-                  relative > overlap_limit ? ": expect the run to stop; insert lower or raise it"
-                                           : "");
+    return format(
+        "; an undamped Hertz impact on the floor at %.3g m/s overlaps %.3e m = %.2f of "
+        "the smallest particle dimension (run.overlap_limit = %.2f%s)",
+        e.impact_velocity, e.wall_impact_overlap, relative, overlap_limit,
+        relative > overlap_limit ? ": expect the run to stop; insert lower or raise it" : "");
 }
 
 }  // namespace
 
 const char* stop_reason_name(StopReason reason) {
     switch (reason) {
-        case StopReason::settled: return "settled";
-        case StopReason::time_limit: return "time limit";
-        case StopReason::step_limit: return "step limit";
+        case StopReason::settled:
+            return "settled";
+        case StopReason::time_limit:
+            return "time limit";
+        case StopReason::step_limit:
+            return "step limit";
     }
     return "time limit";
 }
@@ -93,17 +98,18 @@ TimeStepChoice choose_time_step(const Config& config) {
     TimeStepChoice choice;
     const Cylinder shape = particle_shape(config.particles);
     // The fastest impact: a fall from the top of the box onto the floor, plus insertion speed.
-    const double impact_speed = std::sqrt(2.0 * standard_gravity * config.box.height) +
-                                config.insertion.initial_speed;
+    const double impact_speed =
+        std::sqrt(2.0 * standard_gravity * config.box.height) + config.insertion.initial_speed;
     choice.estimate = estimate_time_step(shape, material_of(config), impact_speed);
     const TimeStepEstimate& e = choice.estimate;
     if (config.run.time_step == 0.0) {
         choice.time_step = e.recommended_time_step;
-        const bool rayleigh_binds = rayleigh_fraction * e.rayleigh_time <=
-                                    hertz_fraction * e.hertz_contact_time;
+        const bool rayleigh_binds =
+            rayleigh_fraction * e.rayleigh_time <= hertz_fraction * e.hertz_contact_time;
         choice.reason = format(
             "automatic: %.3e s = %.2g x %s (Rayleigh time %.3e s for feature %.3e m; Hertz contact "
-            "time %.3e s at impact speed %.3g m/s = sqrt(2 g box.height) + insertion.initial_speed)",
+            "time %.3e s at impact speed %.3g m/s = sqrt(2 g box.height) + "
+            "insertion.initial_speed)",
             choice.time_step, rayleigh_binds ? rayleigh_fraction : hertz_fraction,
             rayleigh_binds ? "Rayleigh time" : "Hertz contact time", e.rayleigh_time,
             e.feature_size, e.hertz_contact_time, e.impact_velocity);
@@ -143,10 +149,11 @@ SimulationSettings simulation_settings(const Config& config, const TimeStepChoic
 Simulation::Simulation(const SimulationSettings& settings) : settings_(settings) {
     threads_ = settings.threads > 0 ? settings.threads : omp_get_max_threads();
     if (!(settings.time_step > 0.0) || !std::isfinite(settings.time_step)) {
-        throw SetupError(format("time step must be positive and finite, got %.17g s",
-                                settings.time_step));
+        throw SetupError(
+            format("time step must be positive and finite, got %.17g s", settings.time_step));
     }
-    const double window = settings.settling_window_fraction * settings.hold_time / settings.time_step;
+    const double window =
+        settings.settling_window_fraction * settings.hold_time / settings.time_step;
     settling_window_.assign(
         static_cast<std::size_t>(std::max(1.0, std::round(std::min(window, 1e8)))), 0.0);
 }
@@ -185,9 +192,10 @@ void Simulation::insert_particles(const Config& config) {
     const double width_x = config.box.width_x, width_y = config.box.width_y;
     const double z_low = config.insertion.fill_bottom + r, z_high = config.box.height - r;
     if (!(z_high > z_low)) {
-        throw SetupError(format("insertion: the fill region from %.6g m to %.6g m is lower than "
-                                "one bounding diameter %.6g m",
-                                config.insertion.fill_bottom, config.box.height, 2.0 * r));
+        throw SetupError(
+            format("insertion: the fill region from %.6g m to %.6g m is lower than "
+                   "one bounding diameter %.6g m",
+                   config.insertion.fill_bottom, config.box.height, 2.0 * r));
     }
     // No two cylinders overlap (the exact narrow phase decides wherever bounding spheres meet,
     // so rods and disks can be placed far beyond the jamming of their bounding spheres, which
@@ -246,7 +254,8 @@ void Simulation::insert_particles(const Config& config) {
             done = true;
         }
         if (!done) {
-            const double region = width_x * width_y * (config.box.height - config.insertion.fill_bottom);
+            const double region =
+                width_x * width_y * (config.box.height - config.insertion.fill_bottom);
             throw SetupError(format(
                 "insertion: placed only %zu of %zu particles in the fill region %.4g x %.4g x "
                 "%.4g m (from insertion.fill_bottom = %.4g m to box.height = %.4g m) after %lld "
@@ -281,14 +290,13 @@ double Simulation::next_skin() const {
     const double largest =
         count > 0 ? *std::max_element(bounding_radius_.begin(), bounding_radius_.end()) : 0.0;
     double fastest_squared = 0.0;  // a maximum: the same for any thread count
-#pragma omp parallel for schedule(static) num_threads(threads_) \
-    reduction(max : fastest_squared)
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : fastest_squared)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p)
         fastest_squared = std::max(fastest_squared, norm_squared(velocity_[p]));
     const double wanted =
         2.0 * skin_rebuild_steps * std::sqrt(fastest_squared) * settings_.time_step;
-    const double skin = std::clamp(wanted, minimum_skin_fraction * largest,
-                                   default_skin_fraction * largest);
+    const double skin =
+        std::clamp(wanted, minimum_skin_fraction * largest, default_skin_fraction * largest);
     // The periodic grid needs each width >= 2 (2 r_max + skin); config validation only asks for
     // two bounding diameters, so in a box that narrow the skin shrinks to fit (down to 0: a
     // rebuild every step, still exact).
@@ -393,8 +401,8 @@ void Simulation::compute_forces() {
             if (!use_hints) hint = SeparationHint{};
             // A nonzero hint left as it was proved the separation (or the bounding spheres were
             // apart); counted for the diagnostics only.
-            if ((before.x != 0.0f || before.y != 0.0f || before.z != 0.0f) &&
-                before.x == hint.x && before.y == hint.y && before.z == hint.z)
+            if ((before.x != 0.0f || before.y != 0.0f || before.z != 0.0f) && before.x == hint.x &&
+                before.y == hint.y && before.z == hint.z)
                 ++cached_separations;
         }
         merge_offset_[b + 1] = static_cast<std::size_t>(packed - first);
@@ -421,8 +429,8 @@ void Simulation::compute_forces() {
         if (count_in_block == 0) continue;
         const TouchingPair* packed = touching_.data() + b * narrow_block;
         std::size_t slot = merge_offset_[b];
-        auto old = std::lower_bound(previous_contacts_.begin(), previous_contacts_.end(),
-                                    packed[0], before);
+        auto old = std::lower_bound(previous_contacts_.begin(), previous_contacts_.end(), packed[0],
+                                    before);
         for (std::size_t t = 0; t < count_in_block; ++t) {
             const TouchingPair& pair = packed[t];
             PairContact& contact = contacts_[slot++];
@@ -430,10 +438,10 @@ void Simulation::compute_forces() {
             contact.j = pair.j;
             contact.geometry = pair.geometry;
             while (old != previous_contacts_.end() && before(*old, pair)) ++old;
-            contact.history_before = old != previous_contacts_.end() && old->i == pair.i &&
-                                             old->j == pair.j
-                                         ? old->force.history
-                                         : ContactHistory{};
+            contact.history_before =
+                old != previous_contacts_.end() && old->i == pair.i && old->j == pair.j
+                    ? old->force.history
+                    : ContactHistory{};
         }
     }
     const auto contact_count = static_cast<std::ptrdiff_t>(contacts_.size());
@@ -462,14 +470,15 @@ void Simulation::compute_forces() {
             floor && position_[p].z - floor_plane_.point.z <= (1.0 + 1e-9) * bounding_radius_[p];
         const Cylinder shape{radius_[p], length_[p]};
         const Pose pose{position_[p], orientation_[p]};
-        wall_geometry_[p] = !near_floor         ? ContactGeometry{}
-                            : wall_smoothing > 0.0 ? smoothed_collide(shape, pose, floor_plane_, wall_smoothing)
-                                                   : collide(shape, pose, floor_plane_);
+        wall_geometry_[p] = !near_floor ? ContactGeometry{}
+                            : wall_smoothing > 0.0
+                                ? smoothed_collide(shape, pose, floor_plane_, wall_smoothing)
+                                : collide(shape, pose, floor_plane_);
         if (wall_geometry_[p].touching) {
-            const BodyState body{position_[p], velocity_[p], angular_velocity_[p],
-                                 inertia_[p].mass, radius_[p]};
-            wall_force_[p] =
-                contact_force_wall(wall_geometry_[p], body, WallState{}, material, wall_history_[p], dt);
+            const BodyState body{position_[p], velocity_[p], angular_velocity_[p], inertia_[p].mass,
+                                 radius_[p]};
+            wall_force_[p] = contact_force_wall(wall_geometry_[p], body, WallState{}, material,
+                                                wall_history_[p], dt);
             wall_history_[p] = wall_force_[p].history;
         } else {
             wall_force_[p] = ContactForce{};
@@ -502,7 +511,8 @@ void Simulation::compute_forces() {
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
         Vec3 force = inertia_[p].mass * gravity + wall_force_[p].force_on_i;
         Vec3 torque = wall_force_[p].torque_on_i;
-        for (std::uint32_t e = particle_contact_start_[p]; e < particle_contact_start_[p + 1]; ++e) {
+        for (std::uint32_t e = particle_contact_start_[p]; e < particle_contact_start_[p + 1];
+             ++e) {
             const std::uint32_t entry = particle_contact_entry_[e];
             const ContactForce& f = contacts_[entry >> 1].force;
             if ((entry & 1u) == 0) {
@@ -522,8 +532,10 @@ void Simulation::compute_forces() {
     }
 
     max_overlap_ = 0.0;
-    for (const PairContact& c : contacts_) max_overlap_ = std::max(max_overlap_, c.geometry.overlap);
-    for (const ContactGeometry& g : wall_geometry_) max_overlap_ = std::max(max_overlap_, g.overlap);
+    for (const PairContact& c : contacts_)
+        max_overlap_ = std::max(max_overlap_, c.geometry.overlap);
+    for (const ContactGeometry& g : wall_geometry_)
+        max_overlap_ = std::max(max_overlap_, g.overlap);
     forces_ready_ = true;
     lap(timings_.reduction);
 }
@@ -584,7 +596,8 @@ void Simulation::step() {
     auto start = std::chrono::steady_clock::now();
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
-        const RigidBodyState state{position_[p], velocity_[p], orientation_[p], angular_momentum_[p]};
+        const RigidBodyState state{position_[p], velocity_[p], orientation_[p],
+                                   angular_momentum_[p]};
         const RigidBodyState next = first_half_step(state, inertia_[p], force_[p], torque_[p], dt);
         position_[p] = box.wrap(next.position);
         velocity_[p] = next.velocity;
@@ -600,7 +613,8 @@ void Simulation::step() {
 
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
-        const RigidBodyState state{position_[p], velocity_[p], orientation_[p], angular_momentum_[p]};
+        const RigidBodyState state{position_[p], velocity_[p], orientation_[p],
+                                   angular_momentum_[p]};
         const RigidBodyState next = second_half_step(state, inertia_[p], force_[p], torque_[p], dt);
         velocity_[p] = next.velocity;
         angular_momentum_[p] = next.angular_momentum;
@@ -622,7 +636,9 @@ bool Simulation::settling_held() const {
                settings_.hold_time;
 }
 
-double Simulation::windowed_relative_kinetic_energy() const { return settling_window_sum_; }
+double Simulation::windowed_relative_kinetic_energy() const {
+    return settling_window_sum_;
+}
 
 bool Simulation::local_damping_active() const {
     // Decided from the settling window as the last step left it: part of the saved state, so a
@@ -633,16 +649,16 @@ bool Simulation::local_damping_active() const {
 }
 
 std::string Simulation::settling_criterion() const {
-    std::string text =
-        format("mean kinetic energy per particle, averaged over the last %zu steps (%.4g s), "
-               "below %.3g m g d_p for %.4g s",
-               settling_window_.size(),
-               static_cast<double>(settling_window_.size()) * settings_.time_step,
-               settings_.kinetic_energy_threshold, settings_.hold_time);
+    std::string text = format(
+        "mean kinetic energy per particle, averaged over the last %zu steps (%.4g s), "
+        "below %.3g m g d_p for %.4g s",
+        settling_window_.size(), static_cast<double>(settling_window_.size()) * settings_.time_step,
+        settings_.kinetic_energy_threshold, settings_.hold_time);
     if (settings_.local_damping > 0.0) {
-        text += format("; local damping %.3g of each force and torque while that mean is below "
-                       "%.3g m g d_p",
-                       settings_.local_damping, settings_.damping_onset);
+        text += format(
+            "; local damping %.3g of each force and torque while that mean is below "
+            "%.3g m g d_p",
+            settings_.local_damping, settings_.damping_onset);
     }
     return text;
 }
@@ -712,8 +728,7 @@ void Simulation::restore(const SimulationState& s) {
     if (s.step_count < 0) refuse("negative step count");
     const std::size_t n = s.position.size();
     const auto check_size = [&](std::size_t size, const char* name) {
-        if (size != n)
-            refuse(format("%s has %zu entries for %zu particles", name, size, n));
+        if (size != n) refuse(format("%s has %zu entries for %zu particles", name, size, n));
     };
     check_size(s.radius.size(), "radius");
     check_size(s.length.size(), "length");

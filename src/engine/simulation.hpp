@@ -84,16 +84,16 @@ class SetupError : public std::runtime_error {
 // Everything the time loop needs, in SI units; from a Config by simulation_settings().
 struct SimulationSettings {
     Material material;
-    PeriodicBox box;                     // x/y periodic; z from the floor at 0 up to box.height
-    Vec3 gravity{0.0, 0.0, -9.81};       // m/s^2
-    bool floor = true;                   // the plane z = 0, normal +z
-    double time_step = 0.0;              // s, > 0
-    double skin = 0.0;                   // m; 0 = chosen at each rebuild (simulation.cpp)
-    int threads = 1;                     // 0 = all cores
-    double max_time = 10.0;              // s
-    std::int64_t max_steps = 0;          // 0 = unlimited
+    PeriodicBox box;                         // x/y periodic; z from the floor at 0 up to box.height
+    Vec3 gravity{0.0, 0.0, -9.81};           // m/s^2
+    bool floor = true;                       // the plane z = 0, normal +z
+    double time_step = 0.0;                  // s, > 0
+    double skin = 0.0;                       // m; 0 = chosen at each rebuild (simulation.cpp)
+    int threads = 1;                         // 0 = all cores
+    double max_time = 10.0;                  // s
+    std::int64_t max_steps = 0;              // 0 = unlimited
     double kinetic_energy_threshold = 1e-5;  // mean kinetic energy / (m g d_p)
-    double hold_time = 0.1;              // s
+    double hold_time = 0.1;                  // s
     // Settled (settled_now()): the mean of the relative kinetic energy over the last
     // settling_window_fraction x hold_time (in whole steps) stays below the threshold for
     // hold_time. The window filters the single-step spikes of a resting bed (face-down particles
@@ -153,11 +153,11 @@ struct PairContact {
 // No random numbers are drawn after insertion, so there is no generator state.
 struct SimulationState {
     std::int64_t step_count = 0;
-    double time_step = 0.0;  // s; must equal the settings' on restore
+    double time_step = 0.0;              // s; must equal the settings' on restore
     std::vector<double> radius, length;  // m
     std::vector<Vec3> position, velocity, angular_momentum, angular_velocity;  // world
     std::vector<Quat> orientation;
-    std::vector<Vec3> force, torque;     // of the last step, gravity included, world
+    std::vector<Vec3> force, torque;              // of the last step, gravity included, world
     std::vector<double> particle_kinetic_energy;  // J
     std::vector<PairContact> pair_contacts;       // sorted by (i, j), histories in force.history
     std::vector<ContactGeometry> wall_geometry;
@@ -165,11 +165,11 @@ struct SimulationState {
     std::vector<ContactHistory> wall_history;
     bool forces_ready = false;
     bool grid_built = false;
-    double skin = 0.0;                     // m, of the last build; 0 until the first
+    double skin = 0.0;  // m, of the last build; 0 until the first
     std::vector<Vec3> grid_positions_at_build;
     std::int64_t neighbor_rebuilds = 0;
-    double kinetic_energy = 0.0;           // J
-    double max_overlap = 0.0;              // m
+    double kinetic_energy = 0.0;  // J
+    double max_overlap = 0.0;     // m
     // Settling detector (settled_now()): the ring of recent mean kinetic energies and the step
     // at which the current spell below the threshold began (-1: not below).
     std::vector<double> settling_window;
@@ -204,24 +204,24 @@ const char* stop_reason_name(StopReason reason);  // "settled", "time limit", "s
 // A snapshot of the run for progress lines (cheap to form each step).
 struct Progress {
     std::int64_t step = 0;
-    double time = 0.0;                        // s
-    double kinetic_energy = 0.0;              // total, J
-    double relative_kinetic_energy = 0.0;     // mean per particle / (m g d_p)
+    double time = 0.0;                     // s
+    double kinetic_energy = 0.0;           // total, J
+    double relative_kinetic_energy = 0.0;  // mean per particle / (m g d_p)
     std::size_t pair_contacts = 0;
     std::size_t wall_contacts = 0;
-    double max_overlap = 0.0;                 // m
+    double max_overlap = 0.0;  // m
 };
 
 struct RunSummary {
     StopReason reason = StopReason::time_limit;
-    std::int64_t steps = 0;          // taken by this run() call
-    std::int64_t total_steps = 0;    // since t = 0
-    double simulated_time = 0.0;     // s, since t = 0
-    double wall_time = 0.0;          // s of this run() call
+    std::int64_t steps = 0;        // taken by this run() call
+    std::int64_t total_steps = 0;  // since t = 0
+    double simulated_time = 0.0;   // s, since t = 0
+    double wall_time = 0.0;        // s of this run() call
     double steps_per_second = 0.0;
     double particle_steps_per_second = 0.0;
-    double max_overlap = 0.0;        // m, at the end
-    double kinetic_energy = 0.0;     // J, at the end
+    double max_overlap = 0.0;     // m, at the end
+    double kinetic_energy = 0.0;  // J, at the end
     double relative_kinetic_energy = 0.0;
     std::size_t particle_count = 0;
     std::size_t pair_contacts = 0;
@@ -358,7 +358,7 @@ class Simulation {
     std::int64_t rebuilds_ = 0;
     bool grid_built_ = false;
     // Settling detector (settled_now()).
-    std::vector<double> settling_window_;  // ring of the last steps' relative kinetic energies
+    std::vector<double> settling_window_;     // ring of the last steps' relative kinetic energies
     std::int64_t settling_window_count_ = 0;  // entries pushed so far
     double settling_window_sum_ = 0.0;
     std::int64_t hold_start_step_ = -1;

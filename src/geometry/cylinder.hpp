@@ -25,10 +25,14 @@ CYLPACK_HD double volume(Cylinder c) {
 CYLPACK_HD double surface_area(Cylinder c) {
     return 2.0 * std::numbers::pi * c.radius * (c.radius + c.length);
 }
-CYLPACK_HD double aspect_ratio(Cylinder c) { return c.length / (2.0 * c.radius); }
+CYLPACK_HD double aspect_ratio(Cylinder c) {
+    return c.length / (2.0 * c.radius);
+}
 
 // The smaller of diameter and length, m: the thickness of a disk, the width of a rod.
-CYLPACK_HD double smallest_dimension(Cylinder c) { return std::fmin(2.0 * c.radius, c.length); }
+CYLPACK_HD double smallest_dimension(Cylinder c) {
+    return std::fmin(2.0 * c.radius, c.length);
+}
 
 // Radius of the smallest sphere about the centre that holds the cylinder.
 CYLPACK_HD double bounding_radius(Cylinder c) {
@@ -68,7 +72,9 @@ CYLPACK_HD Cylinder equal_volume_cylinder(double volume_diameter, double length_
 }
 
 // World-frame axis of a posed cylinder (unit vector along body z).
-CYLPACK_HD Vec3 axis(const Pose& pose) { return body_z(pose.orientation); }
+CYLPACK_HD Vec3 axis(const Pose& pose) {
+    return body_z(pose.orientation);
+}
 
 CYLPACK_HD Vec3 body_to_world(const Pose& pose, Vec3 body_point) {
     return pose.position + rotate(pose.orientation, body_point);
@@ -81,7 +87,8 @@ CYLPACK_HD Vec3 world_to_body(const Pose& pose, Vec3 world_point) {
 // (L/2)|n.a| + R sqrt(1 - (n.a)^2), with the root written as |n x a|, which keeps its digits
 // next to a face normal where 1 - (n.a)^2 cancels.
 CYLPACK_HD double support_extent(Cylinder c, Vec3 cylinder_axis, Vec3 n) {
-    return 0.5 * c.length * std::fabs(dot(n, cylinder_axis)) + c.radius * norm(cross(n, cylinder_axis));
+    return 0.5 * c.length * std::fabs(dot(n, cylinder_axis)) +
+           c.radius * norm(cross(n, cylinder_axis));
 }
 
 }  // namespace cylpack

@@ -32,10 +32,11 @@ CYLPACK_HD SmoothingAngle smoothing_angle(double angle) {
     if (std::fabs(angle) <= 0.5) {
         const double x = 0.5 * angle, x2 = x * x;
         half_sine =
-            x * (1.0 + x2 * (-1.0 / 6.0 +
-                             x2 * (1.0 / 120.0 +
-                                   x2 * (-1.0 / 5040.0 +
-                                         x2 * (1.0 / 362880.0 + x2 * (-1.0 / 39916800.0))))));
+            x *
+            (1.0 +
+             x2 * (-1.0 / 6.0 +
+                   x2 * (1.0 / 120.0 +
+                         x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362880.0 + x2 * (-1.0 / 39916800.0))))));
         half_cosine = std::sqrt(1.0 - half_sine * half_sine);
     } else {
         half_sine = std::sin(0.5 * angle);

@@ -15,22 +15,46 @@ struct Vec3 {
     double x = 0.0, y = 0.0, z = 0.0;
 };
 
-CYLPACK_HD Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-CYLPACK_HD Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-CYLPACK_HD Vec3 operator-(Vec3 a) { return {-a.x, -a.y, -a.z}; }
-CYLPACK_HD Vec3 operator*(double s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
-CYLPACK_HD Vec3 operator*(Vec3 a, double s) { return {s * a.x, s * a.y, s * a.z}; }
-CYLPACK_HD Vec3 operator/(Vec3 a, double s) { return {a.x / s, a.y / s, a.z / s}; }
-CYLPACK_HD Vec3& operator+=(Vec3& a, Vec3 b) { return a = a + b; }
-CYLPACK_HD Vec3& operator-=(Vec3& a, Vec3 b) { return a = a - b; }
-CYLPACK_HD Vec3& operator*=(Vec3& a, double s) { return a = s * a; }
+CYLPACK_HD Vec3 operator+(Vec3 a, Vec3 b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+CYLPACK_HD Vec3 operator-(Vec3 a, Vec3 b) {
+    return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+CYLPACK_HD Vec3 operator-(Vec3 a) {
+    return {-a.x, -a.y, -a.z};
+}
+CYLPACK_HD Vec3 operator*(double s, Vec3 a) {
+    return {s * a.x, s * a.y, s * a.z};
+}
+CYLPACK_HD Vec3 operator*(Vec3 a, double s) {
+    return {s * a.x, s * a.y, s * a.z};
+}
+CYLPACK_HD Vec3 operator/(Vec3 a, double s) {
+    return {a.x / s, a.y / s, a.z / s};
+}
+CYLPACK_HD Vec3& operator+=(Vec3& a, Vec3 b) {
+    return a = a + b;
+}
+CYLPACK_HD Vec3& operator-=(Vec3& a, Vec3 b) {
+    return a = a - b;
+}
+CYLPACK_HD Vec3& operator*=(Vec3& a, double s) {
+    return a = s * a;
+}
 
-CYLPACK_HD double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+CYLPACK_HD double dot(Vec3 a, Vec3 b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 CYLPACK_HD Vec3 cross(Vec3 a, Vec3 b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-CYLPACK_HD double norm_squared(Vec3 a) { return dot(a, a); }
-CYLPACK_HD double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
+CYLPACK_HD double norm_squared(Vec3 a) {
+    return dot(a, a);
+}
+CYLPACK_HD double norm(Vec3 a) {
+    return std::sqrt(dot(a, a));
+}
 
 // Unit vector along a; the zero vector stays zero rather than becoming NaN.
 CYLPACK_HD Vec3 normalized(Vec3 a) {
@@ -39,7 +63,9 @@ CYLPACK_HD Vec3 normalized(Vec3 a) {
 }
 
 // Component of a perpendicular to the unit vector axis.
-CYLPACK_HD Vec3 reject(Vec3 a, Vec3 axis) { return a - dot(a, axis) * axis; }
+CYLPACK_HD Vec3 reject(Vec3 a, Vec3 axis) {
+    return a - dot(a, axis) * axis;
+}
 
 // A unit vector perpendicular to the unit vector a, continuous except where a flips hemisphere
 // of its largest component (Duff et al. 2017, "Building an orthonormal basis, revisited").
@@ -62,8 +88,12 @@ CYLPACK_HD Quat operator*(Quat a, Quat b) {
             a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
             a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
-CYLPACK_HD Quat conjugate(Quat q) { return {q.w, -q.x, -q.y, -q.z}; }
-CYLPACK_HD double norm(Quat q) { return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z); }
+CYLPACK_HD Quat conjugate(Quat q) {
+    return {q.w, -q.x, -q.y, -q.z};
+}
+CYLPACK_HD double norm(Quat q) {
+    return std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+}
 CYLPACK_HD Quat normalized(Quat q) {
     const double length = norm(q);
     return {q.w / length, q.x / length, q.y / length, q.z / length};
@@ -82,7 +112,9 @@ CYLPACK_HD Vec3 rotate(Quat q, Vec3 v) {
     return v + q.w * t + cross(r, t);
 }
 // Body-frame image of world-frame v: q* v q.
-CYLPACK_HD Vec3 rotate_inverse(Quat q, Vec3 v) { return rotate(conjugate(q), v); }
+CYLPACK_HD Vec3 rotate_inverse(Quat q, Vec3 v) {
+    return rotate(conjugate(q), v);
+}
 
 // The world-frame direction of the body z axis, which is the cylinder axis.
 CYLPACK_HD Vec3 body_z(Quat q) {

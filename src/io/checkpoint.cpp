@@ -278,7 +278,8 @@ Checkpoint read_payload(Reader& r, std::uint32_t version) {
         s.wall_force[k] = r.force("floor contact force");
         s.wall_history[k] = r.history("floor contact history");
     }
-    if (!r.done()) r.fail("payload has " + std::to_string(r.offset()) + " bytes of state but is longer");
+    if (!r.done())
+        r.fail("payload has " + std::to_string(r.offset()) + " bytes of state but is longer");
     return c;
 }
 
@@ -326,7 +327,8 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& source_na
     const auto refuse = [&](const std::string& what) -> CheckpointError {
         return CheckpointError(source_name + ": " + what);
     };
-    if (bytes.size() < checkpoint_magic.size() || bytes.substr(0, checkpoint_magic.size()) != checkpoint_magic)
+    if (bytes.size() < checkpoint_magic.size() ||
+        bytes.substr(0, checkpoint_magic.size()) != checkpoint_magic)
         throw refuse("not a cylpack checkpoint (bad magic; expected \"" +
                      std::string(checkpoint_magic) + "\")");
     if (bytes.size() < header_size)
@@ -349,8 +351,9 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& source_na
                      " payload bytes, the file has " + std::to_string(have) + ")");
     const std::string_view payload = bytes.substr(header_size);
     if (fnv1a_64(payload) != checksum)
-        throw refuse("corrupt checkpoint: checksum mismatch (FNV-1a 64 of the payload differs "
-                     "from the header's)");
+        throw refuse(
+            "corrupt checkpoint: checksum mismatch (FNV-1a 64 of the payload differs "
+            "from the header's)");
     Reader reader(payload, source_name);
     return read_payload(reader, version);
 }
@@ -372,8 +375,7 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& check
                 if (errno == EINTR) continue;
                 const int error = errno;
                 ::close(fd);
-                throw std::runtime_error("cannot write " + temporary + ": " +
-                                         std::strerror(error));
+                throw std::runtime_error("cannot write " + temporary + ": " + std::strerror(error));
             }
             written += static_cast<std::size_t>(n);
         }

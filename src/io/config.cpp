@@ -130,15 +130,16 @@ const std::array key_table{
     KeyDescriptor{"settling.hold_time", "s",
                   "Simulated time the energy must stay below the threshold", non_negative, "",
                   field<&C::settling, &S::hold_time>()},
-    KeyDescriptor{"settling.local_damping", "-",
-                  "Local non-viscous damping alpha (Cundall; Yade's NewtonIntegrator damping): once "
-                  "the bed has formed (below damping_onset), each component of a particle's force "
-                  "and torque loses alpha times its magnitude against its velocity. It damps the "
-                  "bed's slow elastic ringing and so halves a pour; measured on the packing: <CN> "
-                  "0.2-0.6 % lower, density, chi and contact fractions unchanged "
-                  "(docs/settling.md); 0 = contact damping alone",
-                  damping_fraction_range, "it removes that fraction of the force (1 would cancel it)",
-                  field<&C::settling, &S::local_damping>()},
+    KeyDescriptor{
+        "settling.local_damping", "-",
+        "Local non-viscous damping alpha (Cundall; Yade's NewtonIntegrator damping): once "
+        "the bed has formed (below damping_onset), each component of a particle's force "
+        "and torque loses alpha times its magnitude against its velocity. It damps the "
+        "bed's slow elastic ringing and so halves a pour; measured on the packing: <CN> "
+        "0.2-0.6 % lower, density, chi and contact fractions unchanged "
+        "(docs/settling.md); 0 = contact damping alone",
+        damping_fraction_range, "it removes that fraction of the force (1 would cancel it)",
+        field<&C::settling, &S::local_damping>()},
     KeyDescriptor{"settling.damping_onset", "-",
                   "Windowed mean kinetic energy per particle, in units of m g d_p, below which "
                   "local_damping acts (above it, during the pour, it is off)",
@@ -183,9 +184,10 @@ constexpr std::array table_list{
     TableDescriptor{"run",
                     "The run ends when the bed has settled, or at run.max_time or run.max_steps."},
     TableDescriptor{"insertion", "Random non-overlapping positions, random axis orientations."},
-    TableDescriptor{"settling",
-                    "Settled: mean kinetic energy per particle below the threshold for hold_time; local "
-                    "damping once the bed has formed."},
+    TableDescriptor{
+        "settling",
+        "Settled: mean kinetic energy per particle below the threshold for hold_time; local "
+        "damping once the bed has formed."},
     TableDescriptor{"output", "What a run writes into its directory."},
 };
 

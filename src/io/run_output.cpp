@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -159,8 +159,7 @@ double crude_solid_fraction(const Simulation& s) {
     return container > 0.0 ? solid / container : 0.0;
 }
 
-std::string summary_json(const RunSummary& summary, const RunDescription& d,
-                         const Simulation& s) {
+std::string summary_json(const RunSummary& summary, const RunDescription& d, const Simulation& s) {
     nlohmann::ordered_json j;
     j["settle_reason"] = d.error.empty() ? stop_reason_name(summary.reason) : "error";
     if (!d.error.empty()) j["error"] = d.error;
@@ -201,13 +200,12 @@ std::string summary_json(const RunSummary& summary, const RunDescription& d,
     j["crude_solid_fraction"] = crude_solid_fraction(s);
     // Wall time by part of the step in this process (a resumed run counts from the resume).
     const StepTimings& t = s.timings();
-    j["wall_time_by_part"] = {{"integration", t.integration},
-                              {"neighbor_search", t.neighbor_search},
-                              {"narrow_phase", t.narrow_phase},
-                              {"contact_merge", t.contact_merge},
-                              {"contact_law", t.contact_law},
-                              {"reduction", t.reduction}};
-    const double computations = static_cast<double>(std::max<std::int64_t>(1, t.force_computations));
+    j["wall_time_by_part"] = {
+        {"integration", t.integration},   {"neighbor_search", t.neighbor_search},
+        {"narrow_phase", t.narrow_phase}, {"contact_merge", t.contact_merge},
+        {"contact_law", t.contact_law},   {"reduction", t.reduction}};
+    const double computations =
+        static_cast<double>(std::max<std::int64_t>(1, t.force_computations));
     j["mean_candidate_pairs"] = static_cast<double>(t.candidate_pairs) / computations;
     j["mean_cached_separations"] = static_cast<double>(t.cached_separations) / computations;
     // Provenance: the binary that wrote this summary (a resumed run's earlier sessions are in
@@ -221,14 +219,32 @@ namespace {
 
 // The names of the top of a run directory that pour and analyze write (analyze_run.cpp's
 // analysis_csv_files and write_analysis for the analysis).
-constexpr std::string_view run_file_names[] = {
-    "config.toml", "packing.csv", "contacts.csv", "summary.json", "log.txt", "checkpoint.bin",
-    "checkpoint_at_error.bin", "particles.pvd", "contacts.pvd", "surfaces.vtp",
-    "analysis.json", "density_profile.csv", "rdf.csv", "rdf_local.csv", "theta_z_hist.csv",
-    "theta_z_hist_bottom.csv", "abs_theta_z_hist.csv", "abs_theta_z_hist_bottom.csv",
-    "coordination_hist.csv", "scenario_fractions.csv", "stack_sizes.csv",
-    "force_pdf_linear.csv", "force_pdf_log.csv", "force_profile.csv",
-    "excluded_volume_curves.csv", "particle_measures.csv"};
+constexpr std::string_view run_file_names[] = {"config.toml",
+                                               "packing.csv",
+                                               "contacts.csv",
+                                               "summary.json",
+                                               "log.txt",
+                                               "checkpoint.bin",
+                                               "checkpoint_at_error.bin",
+                                               "particles.pvd",
+                                               "contacts.pvd",
+                                               "surfaces.vtp",
+                                               "analysis.json",
+                                               "density_profile.csv",
+                                               "rdf.csv",
+                                               "rdf_local.csv",
+                                               "theta_z_hist.csv",
+                                               "theta_z_hist_bottom.csv",
+                                               "abs_theta_z_hist.csv",
+                                               "abs_theta_z_hist_bottom.csv",
+                                               "coordination_hist.csv",
+                                               "scenario_fractions.csv",
+                                               "stack_sizes.csv",
+                                               "force_pdf_linear.csv",
+                                               "force_pdf_log.csv",
+                                               "force_profile.csv",
+                                               "excluded_volume_curves.csv",
+                                               "particle_measures.csv"};
 
 std::string_view without_tmp(std::string_view name) {
     return name.ends_with(".tmp") ? name.substr(0, name.size() - 4) : name;

@@ -54,7 +54,7 @@ struct RunDescription {
     double restitution_unclipped = 0.0;  // the value to give LIGGGHTS / EDEM
     double equivalent_diameter = 0.0;    // d_p, m
     int threads = 1;
-    std::string error;                   // a SimulationError's message, empty when none
+    std::string error;  // a SimulationError's message, empty when none
     // What failed of the analysis and the report at the end of the pour, empty when nothing.
     std::string analysis_error, report_error;
     // A resumed run: the step it continued from, and the wall time of its earlier sessions (s;
@@ -89,9 +89,9 @@ std::size_t remove_run_files(const std::filesystem::path& directory);
 class RunLog {
   public:
     explicit RunLog(const std::filesystem::path& path);
-    void line(const std::string& text);         // terminal and file
-    void file_only(const std::string& text);    // file only
-    void transient(const std::string& text);    // a refreshed line on the terminal
+    void line(const std::string& text);       // terminal and file
+    void file_only(const std::string& text);  // file only
+    void transient(const std::string& text);  // a refreshed line on the terminal
     bool terminal() const { return terminal_; }
 
   private:

@@ -36,7 +36,8 @@ class Problems {
     void add(std::size_t line, std::size_t column, const std::string& message) {
         ++count_;
         if (messages_.size() >= max_reported_problems) return;
-        // Appended piecewise: ":" + std::to_string(...) trips GCC 12's false -Wrestrict (PR 105329).
+        // Appended piecewise: ":" + std::to_string(...) trips GCC 12's false -Wrestrict (PR
+        // 105329).
         std::string where = source_;
         if (line > 0) where.append(":").append(std::to_string(line));
         if (line > 0 && column > 0) where.append(":").append(std::to_string(column));
@@ -390,8 +391,8 @@ void check_contact_counts(const std::filesystem::path& directory,
     throw RunReadError({(directory / "contacts.csv").string() + ": expected " +
                         std::to_string(*pairs) + " particle-particle and " +
                         std::to_string(*walls) + " wall rows (pair_contacts and wall_contacts of " +
-                        summary_path.string() + "), found " + std::to_string(pair_rows) +
-                        " and " + std::to_string(wall_rows) +
+                        summary_path.string() + "), found " + std::to_string(pair_rows) + " and " +
+                        std::to_string(wall_rows) +
                         ": the file is cut short, or is not this run's"});
 }
 

@@ -273,12 +273,12 @@ CYLPACK_HD ContactForce contact_force_from_kinematics(
     // With a force factor c (contact_geometry.hpp) the elastic force is c F(overlap) and the
     // stiffness along the normal c^2 k_n', which the damping ratio refers to.
     const double factor = geometry.force_factor;
-    double fn = factor * hertz_elastic_force(effective_youngs, effective_rad, overlap) +
-                normal_damping_force(material.normal_damping, effective_m,
-                                     factor * factor *
-                                         hertz_normal_stiffness(effective_youngs, effective_rad,
-                                                                overlap),
-                                     normal_velocity);
+    double fn =
+        factor * hertz_elastic_force(effective_youngs, effective_rad, overlap) +
+        normal_damping_force(
+            material.normal_damping, effective_m,
+            factor * factor * hertz_normal_stiffness(effective_youngs, effective_rad, overlap),
+            normal_velocity);
     if (!(fn > 0.0)) fn = 0.0;
 
     TangentialParameters tangential;

@@ -93,7 +93,8 @@ struct TimeStepEstimate {
     double hertz_stability_limit = 0.0;  // s
     double critical_time_step = 0.0;     // min(rayleigh_time, hertz_stability_limit), s
     double recommended_time_step = 0.0;  // min(0.2 rayleigh_time, 0.1 hertz_contact_time), s
-    double wall_impact_overlap = 0.0;    // undamped Hertz overlap against the wall at impact_velocity, m
+    double wall_impact_overlap =
+        0.0;  // undamped Hertz overlap against the wall at impact_velocity, m
 };
 
 // Estimates for a pair of the smallest particles (all particles of one shape: pass that shape)

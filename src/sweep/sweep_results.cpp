@@ -310,9 +310,13 @@ std::string sweep_cases_csv(const std::vector<CaseScalars>& cases) {
                                                   : a->replica < b->replica;
     });
     for (const CaseScalars* c : sorted) {
-        std::vector<std::string> row{c->name, io::format_number(c->aspect_ratio),
-                                     std::to_string(c->replica), std::to_string(c->seed),
-                                     c->settle_reason, c->source_revision, c->state,
+        std::vector<std::string> row{c->name,
+                                     io::format_number(c->aspect_ratio),
+                                     std::to_string(c->replica),
+                                     std::to_string(c->seed),
+                                     c->settle_reason,
+                                     c->source_revision,
+                                     c->state,
                                      c->failure};
         for (const auto& key : keys) {
             const auto v = value_of(*c, key);

@@ -30,8 +30,8 @@ CommandResult run_captured(const std::string& binary, const std::string& argumen
                            const std::filesystem::path& capture_prefix) {
     const std::filesystem::path out = capture_prefix.string() + ".out";
     const std::filesystem::path err = capture_prefix.string() + ".err";
-    const std::string command = "'" + binary + "' " + arguments + " >'" + out.string() + "' 2>'" +
-                                err.string() + "'";
+    const std::string command =
+        "'" + binary + "' " + arguments + " >'" + out.string() + "' 2>'" + err.string() + "'";
     const int raw = std::system(command.c_str());
     CommandResult run;
     run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
