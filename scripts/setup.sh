@@ -13,6 +13,7 @@ packages=(
   libfcl-dev            # test-only reference for cylinder-cylinder collision yes/no
   python3-matplotlib    # cylpack report: plots (PNG, SVG)
   povray                # cylpack report: rendered pictures of the bed (real cylinders)
+  clang-format          # scripts/check_format.sh, run by CI
 )
 
 missing=()
