@@ -16,14 +16,9 @@ import sys
 import tempfile
 import unittest
 
-try:
-    import matplotlib  # noqa: F401  (report.py draws the plots checked here)
-except ImportError:
-    # The Debian python3 has python3-matplotlib; another python3 first on the PATH may not.
-    if (os.path.exists("/usr/bin/python3")
-            and os.path.realpath(sys.executable) != "/usr/bin/python3"):
-        os.execv("/usr/bin/python3", ["/usr/bin/python3", __file__, *sys.argv[1:]])
-    matplotlib = None
+from debian_python import matplotlib_or_reexec
+
+matplotlib = matplotlib_or_reexec(__file__)  # report.py draws the plots checked here
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))

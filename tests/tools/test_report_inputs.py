@@ -15,14 +15,9 @@ import tempfile
 import time
 import unittest
 
-try:
-    import matplotlib  # noqa: F401
-except ImportError:
-    # As test_report_numbers.py: the Debian python3 has python3-matplotlib.
-    if (os.path.exists("/usr/bin/python3")
-            and os.path.realpath(sys.executable) != "/usr/bin/python3"):
-        os.execv("/usr/bin/python3", ["/usr/bin/python3", __file__, *sys.argv[1:]])
-    matplotlib = None
+from debian_python import matplotlib_or_reexec
+
+matplotlib = matplotlib_or_reexec(__file__)  # report.py draws the plots
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BINARY = os.environ.get("CYLPACK_BINARY") or (

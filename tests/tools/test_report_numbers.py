@@ -27,15 +27,9 @@ import time
 import tomllib
 import unittest
 
-try:
-    import matplotlib  # noqa: F401  (report.py draws the plots, whose captions are checked)
-except ImportError:
-    # The Debian python3 has python3-matplotlib (scripts/setup.sh); another python3 first on the
-    # PATH may not: run this file with that one.
-    if (os.path.exists("/usr/bin/python3")
-            and os.path.realpath(sys.executable) != "/usr/bin/python3"):
-        os.execv("/usr/bin/python3", ["/usr/bin/python3", __file__, *sys.argv[1:]])
-    matplotlib = None
+from debian_python import matplotlib_or_reexec
+
+matplotlib = matplotlib_or_reexec(__file__)  # report.py draws the plots, whose captions are checked
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BINARY = os.environ.get("CYLPACK_BINARY") or (

@@ -10,14 +10,11 @@ import sys
 import tempfile
 import unittest
 
-try:
-    import matplotlib  # noqa: F401  (sweep_report draws with it)
-except ImportError:
-    # The Debian python3 has python3-matplotlib (scripts/setup.sh); another python3 first on the
-    # PATH may not: run this file with that one.
-    if os.path.exists("/usr/bin/python3") and os.path.realpath(sys.executable) != "/usr/bin/python3":
-        os.execv("/usr/bin/python3", ["/usr/bin/python3", __file__, *sys.argv[1:]])
-    raise
+from debian_python import matplotlib_or_reexec
+
+matplotlib = matplotlib_or_reexec(__file__)  # sweep_report draws with it
+if matplotlib is None:
+    raise ImportError("matplotlib is needed: apt-get install python3-matplotlib")
 
 TOOLS = pathlib.Path(__file__).resolve().parents[2] / "tools"
 sys.path.insert(0, str(TOOLS))
