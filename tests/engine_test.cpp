@@ -45,10 +45,8 @@ Cylinder table2_shape() {
 
 // Static Hertz overlap against the floor: m g = (4/3) E* sqrt(R*) delta^(3/2), R* = R (DESIGN.md).
 double static_wall_overlap(const Cylinder& shape, const Material& material, double g) {
-    const double mass = material.density * volume(shape);
-    const double stiffness =
-        (4.0 / 3.0) * effective_youngs_modulus(material) * std::sqrt(shape.radius);
-    return std::pow(mass * g / stiffness, 2.0 / 3.0);
+    return testing_support::point_law_resting_depth(
+        material.density * volume(shape) * g, effective_youngs_modulus(material), shape.radius);
 }
 
 void run_for(Simulation& simulation, double seconds) {
