@@ -34,11 +34,9 @@ static double total_energy(const Simulation& s, double& kinetic, double& potenti
         const double d = c.geometry.overlap;
         elastic += (8.0 / 15.0) * e_star * std::sqrt(r) * d * d * std::sqrt(d);
     }
-    for (std::size_t p = 0; p < s.size(); ++p) {
-        const ContactGeometry& g = s.wall_geometries()[p];
-        if (!g.touching) continue;
-        const double d = g.overlap;
-        elastic += (8.0 / 15.0) * e_star * std::sqrt(s.radii()[p]) * d * d * std::sqrt(d);
+    for (const WallContact& c : s.wall_contacts()) {
+        const double d = c.geometry.overlap;
+        elastic += (8.0 / 15.0) * e_star * std::sqrt(s.radii()[c.particle]) * d * d * std::sqrt(d);
     }
     return kinetic + potential + elastic;
 }
@@ -204,13 +202,11 @@ int main(int argc, char** argv) {
                     std::printf(" [%d-%d %s %.3e f%.4f]", c.i, c.j,
                                 std::string(scenario_name(c.geometry.scenario)).c_str(),
                                 c.geometry.overlap, c.geometry.force_factor);
-                for (std::size_t q = 0; q < sim.size(); ++q)
-                    if (sim.wall_geometries()[q].touching)
-                        std::printf(
-                            " [%zu-w %s %.3e f%.4f]", q,
-                            std::string(scenario_name(sim.wall_geometries()[q].scenario)).c_str(),
-                            sim.wall_geometries()[q].overlap,
-                            sim.wall_geometries()[q].force_factor);
+                for (const WallContact& w : sim.wall_contacts())
+                    std::printf(" [%d-%s %s %.3e f%.4f]", w.particle,
+                                sim.container().names[w.wall].c_str(),
+                                std::string(scenario_name(w.geometry.scenario)).c_str(),
+                                w.geometry.overlap, w.geometry.force_factor);
                 std::printf("\n");
             }
             last = e;

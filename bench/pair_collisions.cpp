@@ -20,10 +20,9 @@ static double energy(const Simulation& s) {
     for (std::size_t p = 0; p < s.size(); ++p)
         e += 0.5 * s.inertias()[p].mass * dot(s.velocities()[p], s.velocities()[p]) +
              0.5 * dot(s.angular_velocities()[p], s.angular_momenta()[p]);
-    for (std::size_t p = 0; p < s.size(); ++p) {
-        const ContactGeometry& g = s.wall_geometries()[p];
-        if (!g.touching) continue;
-        e += (8.0 / 15.0) * e_star * std::sqrt(s.radii()[p]) * g.overlap * g.overlap *
+    for (const WallContact& c : s.wall_contacts()) {
+        const ContactGeometry& g = c.geometry;
+        e += (8.0 / 15.0) * e_star * std::sqrt(s.radii()[c.particle]) * g.overlap * g.overlap *
              std::sqrt(g.overlap);
     }
     for (const PairContact& c : s.pair_contacts()) {
@@ -89,7 +88,7 @@ int main(int argc, char** argv) {
         }
         sim.compute_forces();
         auto in_contact = [&]() {
-            return !sim.pair_contacts().empty() || (floor && sim.wall_geometries()[0].touching);
+            return !sim.pair_contacts().empty() || (floor && sim.wall_geometry(0).touching);
         };
         if (in_contact()) continue;
         const double e0 = energy(sim);
@@ -102,7 +101,8 @@ int main(int argc, char** argv) {
             ++steps;
             if (in_contact()) {
                 touched = true;
-                const auto& g = floor ? sim.wall_geometries()[0] : sim.pair_contacts()[0].geometry;
+                const ContactGeometry g =
+                    floor ? sim.wall_geometry(0) : sim.pair_contacts()[0].geometry;
                 if (g.overlap > maxov) {
                     maxov = g.overlap;
                     label = std::string(scenario_name(g.scenario));

@@ -85,9 +85,17 @@ void expect_same_state(const Simulation& a, const Simulation& b) {
                               y.history_before.tangential_displacement));
         EXPECT_TRUE(same_force(x.force, y.force)) << "pair contact " << k;
     }
-    for (std::size_t p = 0; p < a.size(); ++p) {
-        EXPECT_TRUE(same_geometry(a.wall_geometries()[p], b.wall_geometries()[p])) << p;
-        EXPECT_TRUE(same_force(a.wall_forces()[p], b.wall_forces()[p])) << p;
+    ASSERT_EQ(a.wall_contacts().size(), b.wall_contacts().size());
+    for (std::size_t k = 0; k < a.wall_contacts().size(); ++k) {
+        const WallContact& x = a.wall_contacts()[k];
+        const WallContact& y = b.wall_contacts()[k];
+        EXPECT_EQ(x.particle, y.particle);
+        EXPECT_EQ(x.wall, y.wall);
+        EXPECT_EQ(x.feature, y.feature);
+        EXPECT_TRUE(same_geometry(x.geometry, y.geometry)) << "wall contact " << k;
+        EXPECT_TRUE(same_bits(x.history_before.tangential_displacement,
+                              y.history_before.tangential_displacement));
+        EXPECT_TRUE(same_force(x.force, y.force)) << "wall contact " << k;
     }
     EXPECT_EQ(a.neighbor_rebuilds(), b.neighbor_rebuilds());
     EXPECT_TRUE(same_bits(a.kinetic_energy(), b.kinetic_energy()));
@@ -382,29 +390,30 @@ TEST_F(PourResume, ResumedSummaryCountsEverySessionsWallTime) {
     std::filesystem::remove_all(copy);
 }
 
-// A version-1 file (the same layout without wall_time after the config) still resumes: the same
-// state, and a wall time marked unknown (NaN). Built here from a version-2 file by the format of
-// checkpoint.hpp: drop the 8 bytes after the config, set version 1, fix length and checksum.
-TEST(Checkpoint, VersionOneFileIsReadWithUnknownWallTime) {
+// Versions 1 and 2 (one floor contact per particle) are refused with a message that says why and
+// what to do, never half-read: the header of a current file with the old version number.
+TEST(Checkpoint, EarlierFormatVersionsAreRefusedClearly) {
     const Config config = pour_config();
     Simulation simulation(settings_of(config));
     simulation.insert_particles(config);
     for (int k = 0; k < 50; ++k) simulation.step();
-    const std::string text = to_toml(config);
-    const std::string v2 = io::serialize_checkpoint({text, 3.0, simulation.state()});
-    constexpr std::size_t header = 40;
-    std::string payload = v2.substr(header);
-    payload.erase(8 + text.size(), 8);
-    std::string v1 = v2.substr(0, header) + payload;
-    const std::uint32_t version = 1;
-    const std::uint64_t length = payload.size(), checksum = io::fnv1a_64(payload);
-    std::memcpy(v1.data() + 8, &version, sizeof version);
-    std::memcpy(v1.data() + 16, &length, sizeof length);
-    std::memcpy(v1.data() + 24, &checksum, sizeof checksum);
-    const io::Checkpoint loaded = io::parse_checkpoint(v1, "version 1");
-    EXPECT_TRUE(std::isnan(loaded.wall_time));
-    EXPECT_EQ(loaded.config_text, text);
-    EXPECT_EQ(io::serialize_checkpoint({text, 3.0, loaded.state}), v2);
+    const std::string current =
+        io::serialize_checkpoint({to_toml(config), 3.0, simulation.state()});
+    for (const std::uint32_t version : {1u, 2u}) {
+        std::string old = current;
+        std::memcpy(old.data() + 8, &version, sizeof version);
+        try {
+            io::parse_checkpoint(old, "old.bin");
+            ADD_FAILURE() << "version " << version << " was read";
+        } catch (const io::CheckpointError& error) {
+            const std::string message = error.what();
+            EXPECT_NE(message.find("old.bin: checkpoint format version " + std::to_string(version) +
+                                   " is from an earlier cylpack"),
+                      std::string::npos)
+                << message;
+            EXPECT_NE(message.find("without --resume"), std::string::npos) << message;
+        }
+    }
 }
 
 }  // namespace

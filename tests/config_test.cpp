@@ -147,9 +147,9 @@ TEST(ConfigKeys, VtkEncodingChoicesAreTheWritersEncodings) {
         EXPECT_NE(std::find(key->choices.begin(), key->choices.end(), name), key->choices.end())
             << name;
     }
-    // Only this key restricts its strings.
+    // Only this key and container.shape (walls_test.cpp) restrict their strings.
     for (const auto& other : config_keys()) {
-        if (other.key != key->key) {
+        if (other.key != key->key && other.key != "container.shape") {
             EXPECT_TRUE(other.choices.empty()) << other.key;
         }
     }
@@ -925,7 +925,7 @@ TEST(ConfigReference, AllowedValuesOfAStringKeyAreWhatValidationEnforces) {
         EXPECT_FALSE(override_problems({key + "=\"not one of them\""}).empty()) << key;
         ++checked_keys;
     }
-    EXPECT_EQ(checked_keys, 1);
+    EXPECT_EQ(checked_keys, 2);  // output.vtk_encoding, container.shape
 }
 
 // Prose that Markdown would take for markup is escaped, so that "E* and G*" and "<CN>" show as

@@ -48,8 +48,8 @@ Drop drop(const Quat& orientation, double clearance, double speed) {
     bool touched = false;
     for (int step = 0; step < 100000; ++step) {
         s.step();
-        if (s.wall_geometries()[0].touching) {
-            if (!touched) out.arm = s.wall_geometries()[0].point - s.positions()[0];
+        if (s.wall_geometry(0).touching) {
+            if (!touched) out.arm = s.wall_geometry(0).point - s.positions()[0];
             touched = true;
         } else if (touched) {
             break;
@@ -137,8 +137,7 @@ void expect_rest_height(const Quat& orientation, bool face_down) {
         mass * 9.81, effective_youngs_modulus(settings.material), shape.radius, 1.0,
         face_down ? 2.0 * shape.radius : shape.length);
     EXPECT_NEAR(s.positions()[0].z, centre_height - delta, 1e-3 * delta);
-    EXPECT_EQ(s.wall_geometries()[0].scenario,
-              face_down ? Scenario::face_plane : Scenario::band_plane);
+    EXPECT_EQ(s.wall_geometry(0).scenario, face_down ? Scenario::face_plane : Scenario::band_plane);
 }
 
 TEST(Rest, FaceDownRestsAtTheDomesFixedPoint) {

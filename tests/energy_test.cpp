@@ -31,9 +31,9 @@ double total_energy(const Simulation& s) {
         energy += 0.5 * s.inertias()[p].mass * dot(s.velocities()[p], s.velocities()[p]) +
                   0.5 * dot(s.angular_velocities()[p], s.angular_momenta()[p]) -
                   s.inertias()[p].mass * dot(s.settings().gravity, s.positions()[p]);
-        if (s.wall_geometries()[p].touching)
-            energy += hertz(s.radii()[p], s.wall_geometries()[p].overlap);
     }
+    for (const WallContact& c : s.wall_contacts())
+        energy += hertz(s.radii()[c.particle], c.geometry.overlap);
     for (const PairContact& c : s.pair_contacts())
         energy += hertz(effective_radius(s.radii()[c.i], s.radii()[c.j]), c.geometry.overlap);
     return energy;
@@ -250,7 +250,7 @@ double bounce_drift(int seed, double time_step) {
     int floor_steps = 0;
     while (s->time() < 1.0) {
         s->step();
-        floor_steps += s->wall_geometries()[0].touching ? 1 : 0;
+        floor_steps += s->wall_geometry(0).touching ? 1 : 0;
     }
     EXPECT_GT(floor_steps, 40) << seed;  // several bounces of ~15 steps
     return 100.0 * std::fabs(total_energy(*s) - start) / potential;

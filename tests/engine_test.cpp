@@ -68,7 +68,7 @@ TEST(EngineRest, FaceDownRestsAtHalfLengthMinusHertzOverlap) {
     run_for(simulation, 0.3);
     const double delta = static_wall_overlap(shape, simulation.settings().material, 9.81);
     EXPECT_NEAR(simulation.positions()[0].z, 0.5 * shape.length - delta, 1e-3 * delta);
-    EXPECT_EQ(simulation.wall_geometries()[0].scenario, Scenario::face_plane);
+    EXPECT_EQ(simulation.wall_geometry(0).scenario, Scenario::face_plane);
 }
 
 TEST(EngineRest, BandDownRestsAtRadiusMinusHertzOverlap) {
@@ -79,7 +79,7 @@ TEST(EngineRest, BandDownRestsAtRadiusMinusHertzOverlap) {
     run_for(simulation, 0.3);
     const double delta = static_wall_overlap(shape, simulation.settings().material, 9.81);
     EXPECT_NEAR(simulation.positions()[0].z, shape.radius - delta, 1e-3 * delta);
-    EXPECT_EQ(simulation.wall_geometries()[0].scenario, Scenario::band_plane);
+    EXPECT_EQ(simulation.wall_geometry(0).scenario, Scenario::band_plane);
 }
 
 // The wall's flat-face point (the centroid of the face's part below the floor) moves with the
@@ -137,7 +137,7 @@ void expect_topples_to_rest(double tilt, bool onto_face, double kappa) {
     // (band line) is immersed, so the model rests with a residual tilt of the order of
     // delta / (2R) (delta / L) rather than exactly flat; the deepest point then carries m g.
     // The smoothed contact's dome (barrel) rights it.
-    const ContactGeometry wall = simulation.wall_geometries()[0];
+    const ContactGeometry wall = simulation.wall_geometry(0);
     ASSERT_TRUE(wall.touching);
     if (kappa == 0.0) {
         EXPECT_NEAR(wall.overlap, delta, 0.02 * delta);

@@ -143,10 +143,19 @@ SimulationSettings simulation_settings(const Config& config, const TimeStepChoic
     settings.max_relative_overlap = config.run.overlap_limit;
     settings.equivalent_diameter = config.particles.equivalent_diameter;
     settings.flat_smoothing = config.material.flat_smoothing;
+    settings.container =
+        container_shape_from_name(config.container.shape).value_or(ContainerShape::periodic_box);
+    settings.tube_diameter = config.container.tube_diameter(config.box);
     return settings;
 }
 
 Simulation::Simulation(const SimulationSettings& settings) : settings_(settings) {
+    if (!container_is_periodic(settings_.container)) {
+        settings_.box.periodic_x = false;
+        settings_.box.periodic_y = false;
+    }
+    container_ = make_container(settings_.container, settings_.box.low, settings_.box.high,
+                                settings_.floor, settings_.tube_diameter);
     threads_ = settings.threads > 0 ? settings.threads : omp_get_max_threads();
     if (!(settings.time_step > 0.0) || !std::isfinite(settings.time_step)) {
         throw SetupError(
@@ -176,9 +185,6 @@ std::int64_t Simulation::add_particle(const Cylinder& shape, const Pose& pose, V
     inertia_.push_back(inertia);
     force_.push_back({});
     torque_.push_back({});
-    wall_geometry_.push_back({});
-    wall_force_.push_back({});
-    wall_history_.push_back({});
     smallest_dimension_ = std::min(smallest_dimension_, smallest_dimension(shape));
     mean_mass_ += (inertia.mass - mean_mass_) / static_cast<double>(position_.size());
     forces_ready_ = false;
@@ -200,7 +206,8 @@ void Simulation::insert_particles(const Config& config) {
     // No two cylinders overlap (the exact narrow phase decides wherever bounding spheres meet,
     // so rods and disks can be placed far beyond the jamming of their bounding spheres, which
     // for L/D = 4 already exceed the paper's 2 m box); a hash grid of edge >= 2r, each direction
-    // split into whole cells so that the periodic wrap of cells is exact in x/y.
+    // split into whole cells so that the periodic wrap of cells is exact in x/y. In a closed
+    // container a place is also refused where the cylinder touches a wall (the exact contact).
     const double diameter = 2.0 * r;
     const int nx = std::max(1, static_cast<int>(width_x / diameter));
     const int ny = std::max(1, static_cast<int>(width_y / diameter));
@@ -212,7 +219,9 @@ void Simulation::insert_particles(const Config& config) {
     };
     std::vector<Pose> placed;
     placed.reserve(count);
-    PeriodicBox box{{0.0, 0.0, 0.0}, {width_x, width_y, config.box.height}, true, true};
+    const Container& container = container_;
+    const bool periodic = container_is_periodic(settings_.container);
+    PeriodicBox box{{0.0, 0.0, 0.0}, {width_x, width_y, config.box.height}, periodic, periodic};
 
     std::mt19937_64 rng(static_cast<std::uint64_t>(config.run.seed));
     // Random sequential addition slows down sharply near its jamming fraction; this many tries
@@ -230,12 +239,18 @@ void Simulation::insert_particles(const Config& config) {
             const int cy = std::min(ny - 1, static_cast<int>(x.y / cell_y));
             const int cz = std::min(nz - 1, static_cast<int>((x.z - z_low) / cell_z));
             bool free = true;
+            if (!periodic) {
+                for (const Wall& wall : container.walls)
+                    if (collide_wall(shape, pose, wall, 0.0).count > 0) free = false;
+            }
             for (int dz = -1; dz <= 1 && free; ++dz) {
                 const int z = cz + dz;
                 if (z < 0 || z >= nz) continue;
                 for (int dy = -1; dy <= 1 && free; ++dy) {
+                    if (!periodic && (cy + dy < 0 || cy + dy >= ny)) continue;
                     const int y = (cy + dy + ny) % ny;
                     for (int dx = -1; dx <= 1 && free; ++dx) {
+                        if (!periodic && (cx + dx < 0 || cx + dx >= nx)) continue;
                         const int xx = (cx + dx + nx) % nx;
                         for (std::uint32_t other : cell_of(xx, y, z)) {
                             const Pose image{x + box.minimum_image(placed[other].position - x),
@@ -299,9 +314,13 @@ double Simulation::next_skin() const {
         std::clamp(wanted, minimum_skin_fraction * largest, default_skin_fraction * largest);
     // The periodic grid needs each width >= 2 (2 r_max + skin); config validation only asks for
     // two bounding diameters, so in a box that narrow the skin shrinks to fit (down to 0: a
-    // rebuild every step, still exact).
-    const Vec3 size = settings_.box.size();
-    const double room = 0.5 * std::min(size.x, size.y) - 2.0 * largest;
+    // rebuild every step, still exact). A closed box has no periodic width.
+    const PeriodicBox& box = settings_.box;
+    if (!box.periodic_x && !box.periodic_y) return skin;
+    const Vec3 size = box.size();
+    const double room =
+        0.5 * std::min(box.periodic_x ? size.x : size.y, box.periodic_y ? size.y : size.x) -
+        2.0 * largest;
     return std::min(skin, std::max(0.0, 0.999 * room));
 }
 
@@ -460,29 +479,59 @@ void Simulation::compute_forces() {
                                radius_[c.j]};
         c.force = contact_force(c.geometry, body_i, body_j, material, c.history_before, dt);
     }
-    const bool floor = settings_.floor;
+    // Every particle against every wall, in parallel: its touching contacts packed at the front
+    // of its own stretch of wall_found_, in (wall, feature) order.
+    const std::size_t wall_count = container_.walls.size();
+    const std::size_t wall_stretch = wall_count * max_wall_features;
+    const Wall* walls = container_.walls.data();
     const double wall_smoothing = settings_.flat_smoothing;
+    wall_found_.resize(count * wall_stretch);
+    wall_contact_start_.assign(count + 1, 0);
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
-        // A centre higher above the floor than the bounding radius (with a margin far above the
-        // rounding of collide's support extent) cannot touch it: collide would say so.
-        const bool near_floor =
-            floor && position_[p].z - floor_plane_.point.z <= (1.0 + 1e-9) * bounding_radius_[p];
         const Cylinder shape{radius_[p], length_[p]};
         const Pose pose{position_[p], orientation_[p]};
-        wall_geometry_[p] = !near_floor ? ContactGeometry{}
-                            : wall_smoothing > 0.0
-                                ? smoothed_collide(shape, pose, floor_plane_, wall_smoothing)
-                                : collide(shape, pose, floor_plane_);
-        if (wall_geometry_[p].touching) {
-            const BodyState body{position_[p], velocity_[p], angular_velocity_[p], inertia_[p].mass,
-                                 radius_[p]};
-            wall_force_[p] = contact_force_wall(wall_geometry_[p], body, WallState{}, material,
-                                                wall_history_[p], dt);
-            wall_history_[p] = wall_force_[p].history;
-        } else {
-            wall_force_[p] = ContactForce{};
-            wall_history_[p] = ContactHistory{};
+        WallContact* found = wall_found_.data() + p * wall_stretch;
+        std::uint32_t touching = 0;
+        for (std::size_t w = 0; w < wall_count; ++w) {
+            if (!wall_may_touch(walls[w], position_[p], bounding_radius_[p])) continue;
+            const WallContacts hits = collide_wall(shape, pose, walls[w], wall_smoothing);
+            for (int k = 0; k < hits.count; ++k) {
+                WallContact& c = found[touching++];
+                c.particle = static_cast<std::int32_t>(p);
+                c.wall = static_cast<std::int32_t>(w);
+                c.feature = hits.feature[k];
+                c.geometry = hits.contact[k];
+            }
+        }
+        wall_contact_start_[p + 1] = touching;
+    }
+    for (std::size_t p = 0; p < count; ++p) wall_contact_start_[p + 1] += wall_contact_start_[p];
+    // Placed in (particle, wall, feature) order, each with the history of the same key from the
+    // last step's sorted array, and its force: every contact in the same slot with the same
+    // history for any thread count.
+    std::swap(wall_contacts_, previous_wall_contacts_);
+    wall_contacts_.resize(wall_contact_start_[count]);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
+        const std::uint32_t first = wall_contact_start_[p], end = wall_contact_start_[p + 1];
+        if (first == end) continue;
+        const WallContact* found = wall_found_.data() + p * wall_stretch;
+        auto old = std::lower_bound(previous_wall_contacts_.begin(), previous_wall_contacts_.end(),
+                                    found[0], wall_contact_less);
+        const BodyState body{position_[p], velocity_[p], angular_velocity_[p], inertia_[p].mass,
+                             radius_[p]};
+        for (std::uint32_t slot = first; slot < end; ++slot) {
+            WallContact& c = wall_contacts_[slot];
+            c = found[slot - first];
+            while (old != previous_wall_contacts_.end() && wall_contact_less(*old, c)) ++old;
+            c.history_before = old != previous_wall_contacts_.end() &&
+                                       old->particle == c.particle && old->wall == c.wall &&
+                                       old->feature == c.feature
+                                   ? old->force.history
+                                   : ContactHistory{};
+            c.force =
+                contact_force_wall(c.geometry, body, WallState{}, material, c.history_before, dt);
         }
     }
 
@@ -509,8 +558,15 @@ void Simulation::compute_forces() {
     const double damping = local_damping_active() ? settings_.local_damping : 0.0;
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
-        Vec3 force = inertia_[p].mass * gravity + wall_force_[p].force_on_i;
-        Vec3 torque = wall_force_[p].torque_on_i;
+        Vec3 force = inertia_[p].mass * gravity;
+        Vec3 torque{};
+        for (std::uint32_t w = wall_contact_start_[p]; w < wall_contact_start_[p + 1]; ++w) {
+            const ContactForce& f = wall_contacts_[w].force;
+            force += f.force_on_i;
+            // The first assigned rather than added to zero: the same bits as the floor-only
+            // reduction of earlier versions, down to the sign of a zero torque.
+            torque = w == wall_contact_start_[p] ? f.torque_on_i : torque + f.torque_on_i;
+        }
         for (std::uint32_t e = particle_contact_start_[p]; e < particle_contact_start_[p + 1];
              ++e) {
             const std::uint32_t entry = particle_contact_entry_[e];
@@ -534,8 +590,8 @@ void Simulation::compute_forces() {
     max_overlap_ = 0.0;
     for (const PairContact& c : contacts_)
         max_overlap_ = std::max(max_overlap_, c.geometry.overlap);
-    for (const ContactGeometry& g : wall_geometry_)
-        max_overlap_ = std::max(max_overlap_, g.overlap);
+    for (const WallContact& c : wall_contacts_)
+        max_overlap_ = std::max(max_overlap_, c.geometry.overlap);
     forces_ready_ = true;
     lap(timings_.reduction);
 }
@@ -573,15 +629,15 @@ void Simulation::check_safety() const {
                 step_count_, c.i, c.j);
         }
     }
-    for (std::size_t p = 0; p < position_.size(); ++p) {
-        if (wall_geometry_[p].overlap > limit) {
+    for (const WallContact& c : wall_contacts_) {
+        if (c.geometry.overlap > limit) {
             throw SimulationError(
-                format("overlap %.6g m between particle %lld and the floor at step %lld (t = %.6g "
-                       "s) exceeds %.2g of the smallest particle dimension %.6g m",
-                       wall_geometry_[p].overlap, static_cast<long long>(id_[p]),
-                       static_cast<long long>(step_count_), time_, settings_.max_relative_overlap,
-                       smallest_dimension_),
-                step_count_, id_[p], -1);
+                format("overlap %.6g m between particle %lld and the wall %s at step %lld (t = "
+                       "%.6g s) exceeds %.2g of the smallest particle dimension %.6g m",
+                       c.geometry.overlap, static_cast<long long>(id_[c.particle]),
+                       container_.names[c.wall].c_str(), static_cast<long long>(step_count_), time_,
+                       settings_.max_relative_overlap, smallest_dimension_),
+                step_count_, id_[c.particle], -1);
         }
     }
 }
@@ -700,9 +756,7 @@ SimulationState Simulation::state() const {
     s.torque = torque_;
     s.particle_kinetic_energy = kinetic_energy_of_;
     s.pair_contacts = contacts_;
-    s.wall_geometry = wall_geometry_;
-    s.wall_force = wall_force_;
-    s.wall_history = wall_history_;
+    s.wall_contacts = wall_contacts_;
     s.forces_ready = forces_ready_;
     s.grid_built = grid_built_;
     s.skin = skin_;
@@ -739,9 +793,6 @@ void Simulation::restore(const SimulationState& s) {
     check_size(s.force.size(), "force");
     check_size(s.torque.size(), "torque");
     check_size(s.particle_kinetic_energy.size(), "particle_kinetic_energy");
-    check_size(s.wall_geometry.size(), "wall_geometry");
-    check_size(s.wall_force.size(), "wall_force");
-    check_size(s.wall_history.size(), "wall_history");
     if (s.grid_built) check_size(s.grid_positions_at_build.size(), "grid_positions_at_build");
     if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
         refuse("more particles than an int32 id holds");
@@ -754,6 +805,19 @@ void Simulation::restore(const SimulationState& s) {
             if (!(b.i < c.i || (b.i == c.i && b.j < c.j)))
                 refuse(format("pair contacts are not sorted by (i, j) at entry %zu", k));
         }
+    }
+    for (std::size_t k = 0; k < s.wall_contacts.size(); ++k) {
+        const WallContact& c = s.wall_contacts[k];
+        if (c.particle < 0 || static_cast<std::size_t>(c.particle) >= n || c.wall < 0 ||
+            static_cast<std::size_t>(c.wall) >= container_.walls.size() || c.feature < 0 ||
+            c.feature >= max_wall_features)
+            refuse(
+                format("wall contact %zu has particle %d, wall %d and feature %d for %zu "
+                       "particles and %zu walls",
+                       k, c.particle, c.wall, c.feature, n, container_.walls.size()));
+        if (k > 0 && !wall_contact_less(s.wall_contacts[k - 1], c))
+            refuse(format("wall contacts are not sorted by (particle, wall, feature) at entry %zu",
+                          k));
     }
     for (std::size_t p = 0; p < n; ++p) {
         if (!(s.radius[p] > 0.0) || !(s.length[p] > 0.0))
@@ -785,9 +849,7 @@ void Simulation::restore(const SimulationState& s) {
     torque_ = s.torque;
     kinetic_energy_of_ = s.particle_kinetic_energy;
     contacts_ = s.pair_contacts;
-    wall_geometry_ = s.wall_geometry;
-    wall_force_ = s.wall_force;
-    wall_history_ = s.wall_history;
+    wall_contacts_ = s.wall_contacts;
     skin_ = s.skin;
     grid_built_ = s.grid_built;
     if (grid_built_) {
@@ -807,6 +869,23 @@ void Simulation::restore(const SimulationState& s) {
     hold_start_step_ = s.hold_start_step;
 }
 
+const WallContact* Simulation::find_wall_contact(std::size_t particle, std::size_t wall,
+                                                 int feature) const {
+    WallContact key;
+    key.particle = static_cast<std::int32_t>(particle);
+    key.wall = static_cast<std::int32_t>(wall);
+    key.feature = feature;
+    const auto at =
+        std::lower_bound(wall_contacts_.begin(), wall_contacts_.end(), key, wall_contact_less);
+    if (at == wall_contacts_.end() || wall_contact_less(key, *at)) return nullptr;
+    return &*at;
+}
+
+ContactGeometry Simulation::wall_geometry(std::size_t particle, std::size_t wall) const {
+    const WallContact* c = find_wall_contact(particle, wall);
+    return c ? c->geometry : ContactGeometry{};
+}
+
 Progress Simulation::progress() const {
     Progress p;
     p.step = step_count_;
@@ -814,9 +893,7 @@ Progress Simulation::progress() const {
     p.kinetic_energy = kinetic_energy_;
     p.relative_kinetic_energy = relative_kinetic_energy();
     p.pair_contacts = contacts_.size();
-    std::size_t walls = 0;
-    for (const ContactGeometry& g : wall_geometry_) walls += g.touching ? 1 : 0;
-    p.wall_contacts = walls;
+    p.wall_contacts = wall_contacts_.size();
     p.max_overlap = max_overlap_;
     return p;
 }

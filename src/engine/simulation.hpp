@@ -10,10 +10,12 @@
 //      grid's (i, j) order and merged with the previous step's sorted contact array to carry
 //      each surviving contact's tangential history (Chrono DEM-Engine style); contacts that ended
 //      drop their history;
-//   4. the contact law of every contact (and of every particle against the floor), in parallel,
-//      each result into its own slot;
-//   5. per particle, gravity plus its contacts summed in contact-array order through a CSR index
-//      built serially: the same bits for any thread count;
+//   4. the contact law of every contact, in parallel, each result into its own slot; then each
+//      particle against every wall of the container (walls/wall.hpp), its touching wall contacts
+//      placed in (particle, wall, feature) order and given the tangential history of the same
+//      key from the last step;
+//   5. per particle, gravity plus its wall contacts and its pair contacts, each summed in array
+//      order (the pairs through a CSR index built serially): the same bits for any thread count;
 //   6. second_half_step; NaN and overlap checks; kinetic energy and the settling clock.
 //
 // Settling (settled_now()): the mean kinetic energy per particle over m g d_p, averaged over a
@@ -55,6 +57,7 @@
 #include "geometry/cylinder.hpp"
 #include "model/hertz_mindlin.hpp"
 #include "model/time_step.hpp"
+#include "walls/container.hpp"
 
 namespace cylpack {
 
@@ -84,7 +87,11 @@ class SetupError : public std::runtime_error {
 // Everything the time loop needs, in SI units; from a Config by simulation_settings().
 struct SimulationSettings {
     Material material;
-    PeriodicBox box;                         // x/y periodic; z from the floor at 0 up to box.height
+    PeriodicBox box;  // x/y periodic for periodic_box; z from the floor at 0 up to box.height
+    // The walls around the box (walls/container.hpp); a shape other than periodic_box makes x
+    // and y non-periodic, whatever box.periodic_x and box.periodic_y say.
+    ContainerShape container = ContainerShape::periodic_box;
+    double tube_diameter = 0.0;              // m, inner, for ContainerShape::tube
     Vec3 gravity{0.0, 0.0, -9.81};           // m/s^2
     bool floor = true;                       // the plane z = 0, normal +z
     double time_step = 0.0;                  // s, > 0
@@ -142,11 +149,30 @@ struct PairContact {
     ContactForce force;             // this step's; force.history is carried to the next step
 };
 
+// One touching contact of a particle with a wall feature, keyed by (particle, wall, feature): the
+// wall is an index into the container's walls, the feature one of its contacts with the particle
+// (walls/wall.hpp). The geometry's normal points from the particle into the wall.
+struct WallContact {
+    std::int32_t particle = 0;
+    std::int32_t wall = 0;
+    std::int32_t feature = 0;
+    ContactGeometry geometry;
+    ContactHistory history_before;  // carried from the previous step (zero for a new contact)
+    ContactForce force;             // this step's; force.history is carried to the next step
+};
+
+// The order of the wall contact array: by particle, then wall, then feature.
+inline bool wall_contact_less(const WallContact& a, const WallContact& b) {
+    if (a.particle != b.particle) return a.particle < b.particle;
+    if (a.wall != b.wall) return a.wall < b.wall;
+    return a.feature < b.feature;
+}
+
 // Everything the time loop carries from one step to the next, bit for bit: what a checkpoint
 // stores (io/checkpoint.hpp) so that a resumed run continues to the same bits as an
 // uninterrupted one. Per-particle arrays are indexed by id. Derived values that the next step
 // reads before recomputing them (omega, per-particle kinetic energy, forces and torques of the
-// last step for the first half kick, the floor contacts and their histories) are stored as they
+// last step for the first half kick, the wall contacts and their histories) are stored as they
 // are rather than recomputed, so that no recomputation has to match the original's rounding.
 // The neighbour list is not stored: it is a pure function of the positions at its last build,
 // which are, so restore() rebuilds the same list and needs_rebuild() decides as it would have.
@@ -160,9 +186,7 @@ struct SimulationState {
     std::vector<Vec3> force, torque;              // of the last step, gravity included, world
     std::vector<double> particle_kinetic_energy;  // J
     std::vector<PairContact> pair_contacts;       // sorted by (i, j), histories in force.history
-    std::vector<ContactGeometry> wall_geometry;
-    std::vector<ContactForce> wall_force;
-    std::vector<ContactHistory> wall_history;
+    std::vector<WallContact> wall_contacts;       // sorted by (particle, wall, feature)
     bool forces_ready = false;
     bool grid_built = false;
     double skin = 0.0;  // m, of the last build; 0 until the first
@@ -185,7 +209,7 @@ struct StepTimings {
     double neighbor_search = 0.0;  // needs_rebuild and grid builds (with the cache carry-over)
     double narrow_phase = 0.0;     // collide() of every candidate pair
     double contact_merge = 0.0;    // touching pairs, history merge, CSR index
-    double contact_law = 0.0;      // pair and floor contact forces (floor narrow phase included)
+    double contact_law = 0.0;      // pair and wall contact forces (wall narrow phase included)
     double reduction = 0.0;        // per-particle sums of forces and torques
     std::int64_t force_computations = 0;
     std::int64_t candidate_pairs = 0;     // summed over force computations
@@ -238,10 +262,10 @@ class Simulation {
                               Vec3 angular_velocity = {});
 
     // Random non-overlapping insertion of config.particles.count particles in the fill region
-    // (no two cylinders overlap, by the exact narrow phase, periodic in x/y), axes uniform on the
-    // sphere, velocities of uniform random direction and speed in [0, insertion.initial_speed].
-    // run.seed fixes it.
-    // Throws SetupError with the numbers if they do not fit.
+    // (no two cylinders overlap, by the exact narrow phase, periodic in x/y for periodic_box; in a
+    // closed container none touches a wall), axes uniform on the sphere, velocities of uniform
+    // random direction and speed in [0, insertion.initial_speed]. run.seed fixes it. Throws
+    // SetupError with the numbers if they do not fit.
     void insert_particles(const Config& config);
 
     // Neighbour search, narrow phase, contact law and reduction at the current state; step()
@@ -282,10 +306,17 @@ class Simulation {
     const std::vector<Vec3>& forces() const { return force_; }
     const std::vector<Vec3>& torques() const { return torque_; }
     const std::vector<RigidBodyInertia>& inertias() const { return inertia_; }
-    // Touching pairs sorted by (i, j), and the floor contact of each particle (touching or not).
+    // Touching pairs sorted by (i, j), and touching wall contacts sorted by (particle, wall,
+    // feature).
     const std::vector<PairContact>& pair_contacts() const { return contacts_; }
-    const std::vector<ContactGeometry>& wall_geometries() const { return wall_geometry_; }
-    const std::vector<ContactForce>& wall_forces() const { return wall_force_; }
+    const std::vector<WallContact>& wall_contacts() const { return wall_contacts_; }
+    // The container's walls and their names (contacts.csv's `wall` column), by wall index.
+    const Container& container() const { return container_; }
+    // The contact of a particle with a wall feature, or nullptr where they do not touch.
+    const WallContact* find_wall_contact(std::size_t particle, std::size_t wall,
+                                         int feature = 0) const;
+    // Its geometry, or an untouching one; wall 0 is the floor (where settings().floor).
+    ContactGeometry wall_geometry(std::size_t particle, std::size_t wall = 0) const;
 
     const SimulationSettings& settings() const { return settings_; }
     std::int64_t step_count() const { return step_count_; }
@@ -313,7 +344,7 @@ class Simulation {
 
     SimulationSettings settings_;
     int threads_ = 1;
-    Plane floor_plane_{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}};  // normal +z (the floor pre-check)
+    Container container_;  // the walls, from settings_.container
 
     // Particle state, structure of arrays.
     std::vector<std::int64_t> id_;
@@ -341,9 +372,12 @@ class Simulation {
     StepTimings timings_;
     std::vector<PairContact> contacts_, previous_contacts_;
     std::vector<std::size_t> merge_offset_;  // per block of candidates: first contact slot
-    std::vector<ContactGeometry> wall_geometry_;
-    std::vector<ContactForce> wall_force_;
-    std::vector<ContactHistory> wall_history_;
+    // Wall contacts, sorted by (particle, wall, feature), and last step's for the history.
+    std::vector<WallContact> wall_contacts_, previous_wall_contacts_;
+    // Per particle, its touching wall contacts packed at the front of its stretch of
+    // walls x max_wall_features entries, and the count of each (then the CSR start, N + 1).
+    std::vector<WallContact> wall_found_;
+    std::vector<std::uint32_t> wall_contact_start_;
     std::vector<std::uint32_t> particle_contact_start_;  // CSR over contacts_, N + 1
     std::vector<std::uint32_t> particle_contact_entry_;  // 2 k + (1 if the particle is j)
     std::vector<std::uint32_t> particle_contact_fill_;

@@ -225,19 +225,22 @@ void write_payload(Writer& w, const Checkpoint& c) {
         w.history(p.history_before);
         w.force(p.force);
     }
-    w.value(static_cast<std::uint64_t>(s.wall_geometry.size()));
-    for (std::size_t k = 0; k < s.wall_geometry.size(); ++k) {
-        w.geometry(s.wall_geometry[k]);
-        w.force(s.wall_force[k]);
-        w.history(s.wall_history[k]);
+    w.value(static_cast<std::uint64_t>(s.wall_contacts.size()));
+    for (const WallContact& contact : s.wall_contacts) {
+        w.value(contact.particle);
+        w.value(contact.wall);
+        w.value(contact.feature);
+        w.geometry(contact.geometry);
+        w.history(contact.history_before);
+        w.force(contact.force);
     }
 }
 
-Checkpoint read_payload(Reader& r, std::uint32_t version) {
+Checkpoint read_payload(Reader& r) {
     Checkpoint c;
     SimulationState& s = c.state;
     c.config_text = r.text("config");
-    c.wall_time = version >= 2 ? r.value<double>("wall_time") : std::nan("");
+    c.wall_time = r.value<double>("wall_time");
     s.step_count = r.value<std::int64_t>("step_count");
     s.time_step = r.value<double>("time_step");
     s.forces_ready = r.flag("forces_ready");
@@ -269,14 +272,14 @@ Checkpoint read_payload(Reader& r, std::uint32_t version) {
         p.history_before = r.history("pair contact history");
         p.force = r.force("pair contact force");
     }
-    const std::size_t walls = r.count("floor contacts", geometry_bytes + force_bytes + 24);
-    s.wall_geometry.resize(walls);
-    s.wall_force.resize(walls);
-    s.wall_history.resize(walls);
-    for (std::size_t k = 0; k < walls; ++k) {
-        s.wall_geometry[k] = r.geometry("floor contact geometry");
-        s.wall_force[k] = r.force("floor contact force");
-        s.wall_history[k] = r.history("floor contact history");
+    s.wall_contacts.resize(r.count("wall contacts", 12 + geometry_bytes + 24 + force_bytes));
+    for (WallContact& w : s.wall_contacts) {
+        w.particle = r.value<std::int32_t>("wall contact particle");
+        w.wall = r.value<std::int32_t>("wall contact wall");
+        w.feature = r.value<std::int32_t>("wall contact feature");
+        w.geometry = r.geometry("wall contact geometry");
+        w.history_before = r.history("wall contact history");
+        w.force = r.force("wall contact force");
     }
     if (!r.done())
         r.fail("payload has " + std::to_string(r.offset()) + " bytes of state but is longer");
@@ -335,10 +338,16 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& source_na
         throw refuse("corrupt checkpoint: truncated header (" + std::to_string(bytes.size()) +
                      " bytes, the header alone has " + std::to_string(header_size) + ")");
     const auto version = read_header_value<std::uint32_t>(bytes, 8);
-    if (version != 1 && version != checkpoint_version)
+    if (version == 1 || version == 2)
+        throw refuse("checkpoint format version " + std::to_string(version) +
+                     " is from an earlier cylpack, which kept one floor contact per particle; "
+                     "this cylpack reads version " +
+                     std::to_string(checkpoint_version) +
+                     " only (contacts with every wall of the container): start the run again "
+                     "without --resume, or resume it with the cylpack that wrote it");
+    if (version != checkpoint_version)
         throw refuse("unsupported checkpoint format version " + std::to_string(version) +
-                     " (this cylpack reads versions 1 and " + std::to_string(checkpoint_version) +
-                     ")");
+                     " (this cylpack reads version " + std::to_string(checkpoint_version) + ")");
     if (read_header_value<std::uint32_t>(bytes, 12) != byte_order_mark)
         throw refuse("checkpoint written with a different byte order");
     const auto payload_size = read_header_value<std::uint64_t>(bytes, 16);
@@ -355,7 +364,7 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& source_na
             "corrupt checkpoint: checksum mismatch (FNV-1a 64 of the payload differs "
             "from the header's)");
     Reader reader(payload, source_name);
-    return read_payload(reader, version);
+    return read_payload(reader);
 }
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {

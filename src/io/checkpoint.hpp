@@ -1,9 +1,9 @@
 // Checkpoint files: the bit-exact state of a run (SimulationState) with its config, for --resume.
 //
-// Format, version 2 (all numbers little-endian, doubles as IEEE-754 binary64 bit patterns):
+// Format, version 3 (all numbers little-endian, doubles as IEEE-754 binary64 bit patterns):
 //   header, 40 bytes:
 //     magic     8 bytes  "CYLPCKPT"
-//     version   u32      2 (1 is read too: the same without wall_time)
+//     version   u32      3 (versions 1 and 2, one floor contact per particle, are refused)
 //     byte order u32     0x01020304 as written by the writer (refused if it reads otherwise)
 //     payload   u64      length in bytes of what follows the header
 //     checksum  u64      FNV-1a 64 of the payload
@@ -11,7 +11,7 @@
 //   payload:
 //     config    u64 length + bytes: to_toml() of the resolved config the state belongs to
 //     wall_time f64: wall-clock seconds the run had taken when this was written, over all its
-//               sessions (not in version 1)
+//               resumptions
 //     scalars   step_count i64, time_step f64, forces_ready u8, grid_built u8, skin f64,
 //               neighbor_rebuilds i64, kinetic_energy f64, max_overlap f64,
 //               hold_start_step i64, settling_window_count i64, settling_window_sum f64
@@ -20,7 +20,9 @@
 //               (4 f64, w x y z); particle_kinetic_energy (f64); grid_positions_at_build
 //               (3 f64); settling_window (f64)
 //     contacts  u64 count, then per pair: i i32, j i32, geometry, history_before, force
-//     floor     u64 count (= particles), then per particle: geometry, force, history
+//     walls     u64 count, then per touching wall contact, sorted by (particle, wall, feature):
+//               particle i32, wall i32 (index into the container's walls), feature i32,
+//               geometry, history_before, force
 //   geometry = touching u8, scenario u8, overlap f64, normal 3 f64, point 3 f64
 //   history  = tangential_displacement 3 f64
 //   force    = force_on_i, torque_on_i, torque_on_j 3 f64 each, history, normal_force f64,
@@ -39,7 +41,7 @@
 namespace cylpack::io {
 
 inline constexpr std::string_view checkpoint_magic = "CYLPCKPT";
-inline constexpr std::uint32_t checkpoint_version = 2;
+inline constexpr std::uint32_t checkpoint_version = 3;
 inline constexpr std::string_view checkpoint_file_name = "checkpoint.bin";
 
 // A checkpoint that cannot be used; what() names the file and what is wrong with it.
@@ -50,9 +52,8 @@ class CheckpointError : public std::runtime_error {
 
 struct Checkpoint {
     std::string config_text;  // to_toml() of the run's config
-    // Wall-clock seconds of the run up to this state, all sessions (--resume) together; NaN read
-    // from a version-1 file, which did not record it. Not part of the physics: a resumed run's
-    // bits do not depend on it.
+    // Wall-clock seconds of the run up to this state, all resumptions (--resume) together. Not
+    // part of the physics: a resumed run's bits do not depend on it.
     double wall_time = 0.0;
     SimulationState state;
 };

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <type_traits>
 
@@ -41,6 +42,7 @@ using C = Config;
 using P = ParticleConfig;
 using M = MaterialConfig;
 using B = BoxConfig;
+using K = ContainerConfig;
 using R = RunConfig;
 using I = InsertionConfig;
 using S = SettlingConfig;
@@ -48,6 +50,9 @@ using O = OutputConfig;
 
 // The values of output.vtk_encoding, as io::vtk_encoding_name spells them (checked by the tests).
 constexpr std::string_view vtk_encoding_choices[] = {"binary", "ascii"};
+
+// The values of container.shape, as walls/container.cpp spells them (checked by the tests).
+constexpr std::string_view container_shape_choices[] = {"periodic_box", "box", "tube"};
 
 // The table of every key, in the order `cylpack config` prints them.
 const std::array key_table{
@@ -87,12 +92,28 @@ const std::array key_table{
                   unit_interval_range, "the depth's fixed point is unique up to 1",
                   field<&C::material, &M::flat_smoothing>()},
 
-    KeyDescriptor{"box.width_x", "m", "Box width along x (periodic)", positive, "",
+    KeyDescriptor{"box.width_x", "m",
+                  "Box width along x (periodic for container.shape = periodic_box)", positive, "",
                   field<&C::box, &B::width_x>()},
-    KeyDescriptor{"box.width_y", "m", "Box width along y (periodic)", positive, "",
+    KeyDescriptor{"box.width_y", "m",
+                  "Box width along y (periodic for container.shape = periodic_box)", positive, "",
                   field<&C::box, &B::width_y>()},
     KeyDescriptor{"box.height", "m", "Box height above the bottom wall at z = 0", positive, "",
                   field<&C::box, &B::height>()},
+
+    KeyDescriptor{"container.shape", "-",
+                  "Walls around the box: \"periodic_box\" = the paper's box, periodic in x and y "
+                  "with the floor at z = 0; \"box\" = the same box closed by four flat side walls "
+                  "at x = 0, x = box.width_x, y = 0 and y = box.width_y (not periodic); "
+                  "\"tube\" = a vertical tube of inner diameter container.diameter on the floor, "
+                  "its axis at the box's centre in x and y (not periodic). Walls are of the "
+                  "particles' material",
+                  unbounded, "", field<&C::container, &K::shape>(), container_shape_choices},
+    KeyDescriptor{"container.diameter", "m",
+                  "Inner diameter of the tube (container.shape = \"tube\"), at least twice the "
+                  "particle's diameter D and at most the smaller box width; 0 = the smaller box "
+                  "width (the tube inscribed in the box); unused for the other shapes",
+                  non_negative, "", field<&C::container, &K::diameter>()},
 
     KeyDescriptor{"run.seed", "-", "Seed of the random insertion; the same seed gives the same run",
                   non_negative, "", field<&C::run, &R::seed>()},
@@ -180,7 +201,9 @@ constexpr std::array table_list{
                     "Hertz-Mindlin contact with rolling friction (paper eqs. 3-5); the bottom wall "
                     "is alike."},
     TableDescriptor{"box",
-                    "Rectangular box, periodic in x and y, flat bottom wall at z = 0, no lid."},
+                    "Rectangular box, flat bottom wall at z = 0, no lid; periodic in x and y or "
+                    "closed by side walls ([container])."},
+    TableDescriptor{"container", "The walls around the box; box.height is the fill height."},
     TableDescriptor{"run",
                     "The run ends when the bed has settled, or at run.max_time or run.max_steps."},
     TableDescriptor{"insertion", "Random non-overlapping positions, random axis orientations."},
@@ -646,6 +669,23 @@ std::vector<std::string> validate(const Config& config, const Origins& origins) 
         }
     }
 
+    // A tube must fit the box, and be at least twice as wide as the particle: then at most one
+    // point of each rim can reach its wall (walls/tube_wall.hpp).
+    if (config.container.shape == "tube" &&
+        valid({"container.diameter", "box.width_x", "box.width_y"})) {
+        const double diameter = config.container.tube_diameter(config.box);
+        const double widest = std::min(config.box.width_x, config.box.width_y);
+        if (!(diameter >= 2.0 * 2.0 * shape.radius) || diameter > widest) {
+            problems.push_back(
+                prefix(origins, "container.diameter") +
+                "container.diameter = " + value_text(origins, "container.diameter", config, "m") +
+                " must lie between twice the particle's diameter, 2 x " +
+                format_approx(2.0 * shape.radius) + " m = " + format_approx(4.0 * shape.radius) +
+                " m (" + shape_text + "), and the smaller box width " + format_approx(widest) +
+                " m, for container.shape = \"tube\"");
+        }
+    }
+
     if (!valid({"box.height", "insertion.fill_bottom"})) return problems;
     const double fill_height = config.box.height - config.insertion.fill_bottom;
     if (fill_height < bounding_diameter) {
@@ -663,15 +703,21 @@ std::vector<std::string> validate(const Config& config, const Origins& origins) 
     // Random sequential insertion jams well below dense packing; refusing beyond half the fill
     // region only catches requests that cannot possibly work.
     const double particle_volume = static_cast<double>(config.particles.count) * volume(shape);
-    const double fill_volume = config.box.width_x * config.box.width_y * fill_height;
+    const bool tube = config.container.shape == "tube";
+    const double tube_diameter = config.container.tube_diameter(config.box);
+    const double cross_section = tube ? 0.25 * std::numbers::pi * tube_diameter * tube_diameter
+                                      : config.box.width_x * config.box.width_y;
+    const double fill_volume = cross_section * fill_height;
     if (particle_volume > 0.5 * fill_volume) {
-        problems.push_back(
-            prefix(origins, "particles.count") +
-            "particles.count = " + value_text(origins, "particles.count", config) +
-            " does not fit: their volume " + format_approx(particle_volume) +
-            " m^3 is more than half of the fill region " + format_approx(config.box.width_x) +
-            " x " + format_approx(config.box.width_y) + " x " + format_approx(fill_height) +
-            " m = " + format_approx(fill_volume) + " m^3; lower the count or enlarge the box");
+        const std::string region =
+            tube ? "the tube of diameter " + format_approx(tube_diameter) + " m"
+                 : format_approx(config.box.width_x) + " x " + format_approx(config.box.width_y);
+        problems.push_back(prefix(origins, "particles.count") +
+                           "particles.count = " + value_text(origins, "particles.count", config) +
+                           " does not fit: their volume " + format_approx(particle_volume) +
+                           " m^3 is more than half of the fill region " + region + " x " +
+                           format_approx(fill_height) + " m = " + format_approx(fill_volume) +
+                           " m^3; lower the count or enlarge the " + (tube ? "tube" : "box"));
     }
     return problems;
 }

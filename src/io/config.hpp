@@ -55,6 +55,19 @@ struct BoxConfig {
     bool operator==(const BoxConfig&) const = default;
 };
 
+// The walls around the box (walls/container.hpp).
+struct ContainerConfig {
+    std::string shape = "periodic_box";  // "periodic_box", "box" or "tube"
+    double diameter = 0.0;               // m, inner diameter of the tube; 0 = the smaller width
+
+    // The tube's inner diameter that a run uses (m): diameter, or the smaller box width for 0.
+    double tube_diameter(const BoxConfig& box) const {
+        return diameter > 0.0 ? diameter : (box.width_x < box.width_y ? box.width_x : box.width_y);
+    }
+
+    bool operator==(const ContainerConfig&) const = default;
+};
+
 struct RunConfig {
     std::int64_t seed = 1;
     double time_step = 0.0;            // s; 0 = derived from the Rayleigh and Hertz times
@@ -99,6 +112,7 @@ struct Config {
     ParticleConfig particles;
     MaterialConfig material;
     BoxConfig box;
+    ContainerConfig container;
     RunConfig run;
     InsertionConfig insertion;
     SettlingConfig settling;

@@ -101,9 +101,8 @@ std::string contacts_csv(const Simulation& s) {
     for (const PairContact& c : s.pair_contacts()) {
         row(s.ids()[c.i], s.ids()[c.j], "", c.geometry, c.force);
     }
-    for (std::size_t p = 0; p < s.size(); ++p) {
-        if (!s.wall_geometries()[p].touching) continue;
-        row(s.ids()[p], wall_id, floor_wall_name, s.wall_geometries()[p], s.wall_forces()[p]);
+    for (const WallContact& c : s.wall_contacts()) {
+        row(s.ids()[c.particle], wall_id, s.container().names[c.wall], c.geometry, c.force);
     }
     return out;
 }
@@ -130,10 +129,8 @@ void write_contact_frame(const std::filesystem::path& path, const Simulation& s,
         const Vec3 d = box.minimum_image(s.positions()[c.j] - s.positions()[c.i]);
         add(c.i, s.ids()[c.j], s.positions()[c.i] + d, c.geometry, c.force);
     }
-    for (std::size_t p = 0; p < s.size(); ++p) {
-        const ContactGeometry& g = s.wall_geometries()[p];
-        if (g.touching) add(p, wall_id, g.point, g, s.wall_forces()[p]);
-    }
+    for (const WallContact& c : s.wall_contacts())
+        add(c.particle, wall_id, c.geometry.point, c.geometry, c.force);
     ContactFrameView view;
     view.id_i = id_i;
     view.id_j = id_j;

@@ -17,9 +17,8 @@ inline constexpr std::string_view packing_header = "id,x,y,z,qw,qx,qy,qz,R,L,vx,
 // DESIGN.md's columns in its order, then `wall`: the wall's name in a wall row, empty otherwise.
 inline constexpr std::string_view contacts_header =
     "i,j,partner,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz,wall";
-// The name of the only wall the engine has, in contacts.csv's `wall` column (DESIGN.md names the
-// rest); its j is wall_id, -1, as in the VTK frames.
-inline constexpr std::string_view floor_wall_name = "floor";
+// A wall row of contacts.csv has j = wall_id, -1, as in the VTK frames, partner `wall`, and the
+// wall's name (Simulation::container().names: floor, x0, x1, y0, y1) in the `wall` column.
 
 // Writes text to path through "<path>.tmp" and a rename, so a reader never sees half a file.
 // Throws std::runtime_error naming the file and the system's reason (e.g. "No space left on
