@@ -669,8 +669,8 @@ std::vector<std::string> validate(const Config& config, const Origins& origins) 
         }
     }
 
-    // A tube must fit the box, and be at least twice as wide as the particle: then at most one
-    // point of each rim can reach its wall (walls/tube_wall.hpp).
+    // A tube must fit the box, and hold two particles side by side (N_t >= 2, the narrowest of
+    // packed-bed tubes).
     if (config.container.shape == "tube" &&
         valid({"container.diameter", "box.width_x", "box.width_y"})) {
         const double diameter = config.container.tube_diameter(config.box);
