@@ -43,23 +43,42 @@ Frame frame_of(const Pose& pose) {
     return {a, u, cross(a, u)};
 }
 
-// The deepest point of one rim by sampling it at `samples` angles: depth and point.
-struct Deepest {
-    double depth = -HUGE_VAL;
-    Vec3 point;
+// One rim sampled at `samples` angles: its local maxima of the distance outside the tube, deepest
+// first, and the highest local minimum (the saddle between two maxima).
+struct SampledRim {
+    std::vector<double> maxima;  // depths, m, deepest first
+    std::vector<Vec3> points;    // of maxima
+    double saddle = -HUGE_VAL;   // m
+    double deepest() const { return maxima.front(); }
 };
 
-Deepest sampled_rim(const Cylinder& c, const Pose& pose, const Tube& tube, int rim, int samples) {
+SampledRim sampled_rim(const Cylinder& c, const Pose& pose, const Tube& tube, int rim,
+                       int samples) {
     const Frame f = frame_of(pose);
     const Vec3 face = pose.position + ((rim == 0 ? -0.5 : 0.5) * c.length) * f.a;
-    Deepest best;
+    std::vector<double> depth(samples);
+    std::vector<Vec3> point(samples);
     for (int k = 0; k < samples; ++k) {
         const double t = 2.0 * pi * k / samples;
-        const Vec3 p = face + c.radius * (std::cos(t) * f.u + std::sin(t) * f.v);
-        const double d = outside(tube, p);
-        if (d > best.depth) best = {d, p};
+        point[k] = face + c.radius * (std::cos(t) * f.u + std::sin(t) * f.v);
+        depth[k] = outside(tube, point[k]);
     }
-    return best;
+    SampledRim result;
+    std::vector<std::pair<double, Vec3>> maxima;
+    for (int k = 0; k < samples; ++k) {
+        const double before = depth[(k + samples - 1) % samples], after = depth[(k + 1) % samples];
+        if (depth[k] >= before && depth[k] > after) maxima.push_back({depth[k], point[k]});
+        if (depth[k] <= before && depth[k] < after)
+            result.saddle = std::max(result.saddle, depth[k]);
+    }
+    if (maxima.empty()) maxima.push_back({depth[0], point[0]});  // a level rim
+    std::sort(maxima.begin(), maxima.end(),
+              [](const auto& x, const auto& y) { return x.first > y.first; });
+    for (const auto& [d, p] : maxima) {
+        result.maxima.push_back(d);
+        result.points.push_back(p);
+    }
+    return result;
 }
 
 // The deepest point of the whole surface (both faces and the band) on a grid.
@@ -91,7 +110,7 @@ double sampled_surface(const Cylinder& c, const Pose& pose, const Tube& tube) {
 TEST(TubeWall, RimContactsAgreeWithDenseSamplingOfTheSurface) {
     std::mt19937_64 rng(27);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    int touching = 0, separated = 0, other_maximum = 0;
+    int touching = 0, separated = 0, two_maxima = 0, unresolved = 0, flat_maxima = 0;
     for (int k = 0; k < 240; ++k) {
         const double aspect_ratio = std::array{0.25, 1.0, 4.0}[k % 3];
         const Cylinder c = equal_volume_cylinder(0.01, aspect_ratio);
@@ -107,29 +126,56 @@ TEST(TubeWall, RimContactsAgreeWithDenseSamplingOfTheSurface) {
         const WallContacts contacts = collide_wall(c, pose, wall, 1.0);
         double deepest_contact = -HUGE_VAL;
         for (int rim = 0; rim < 2; ++rim) {
-            const Deepest reference = sampled_rim(c, pose, wall.tube, rim, 200000);
-            const ContactGeometry g = collide_tube_rim(c, pose, wall.tube, rim);
+            const SampledRim reference = sampled_rim(c, pose, wall.tube, rim, 200000);
+            const TubeRimContacts hits = collide_tube_rim(c, pose, wall.tube, rim);
+            int expected = 0;
+            for (double d : reference.maxima) expected += d > 0.0 ? 1 : 0;
             // Touching exactly where the rim reaches out (sampling can fall 1e-9 R short).
-            if (std::fabs(reference.depth) > 1e-9 * c.radius) {
-                ASSERT_EQ(g.touching, reference.depth > 0.0)
-                    << k << " rim " << rim << " sampled depth " << reference.depth;
+            if (std::fabs(reference.deepest()) > 1e-9 * c.radius) {
+                ASSERT_EQ(hits.count > 0, reference.deepest() > 0.0)
+                    << k << " rim " << rim << " sampled depth " << reference.deepest();
             }
-            if (!g.touching) continue;
-            deepest_contact = std::max(deepest_contact, g.overlap);
-            EXPECT_NEAR(g.overlap, reference.depth, 1e-9 * c.radius) << k << " rim " << rim;
-            // The point lies overlap / 2 inside the deepest point along the radial normal, a
-            // point of the rim; it is the sampled deepest point, unless the rim has two maxima
-            // of nearly the same depth (a face across the wall), when it may be the other one.
-            const Vec3 deepest = g.point + (0.5 * g.overlap) * g.normal;
-            const Frame f = frame_of(pose);
-            const Vec3 face = pose.position + ((rim == 0 ? -0.5 : 0.5) * c.length) * f.a;
-            EXPECT_NEAR(norm(deepest - face), c.radius, 1e-12) << k << " rim " << rim;
-            EXPECT_NEAR(dot(deepest - face, f.a), 0.0, 1e-12) << k << " rim " << rim;
-            EXPECT_NEAR(outside(wall.tube, deepest), g.overlap, 1e-15) << k << " rim " << rim;
-            if (norm(deepest - reference.point) > 1e-4 * c.radius) ++other_maximum;
-            const Vec3 radial = normalized(Vec3{deepest.x - 0.1, deepest.y - 0.1, 0.0});
-            EXPECT_NEAR(dot(g.normal, radial), 1.0, 1e-12);
-            EXPECT_EQ(g.scenario, Scenario::edge_plane);
+            if (hits.count != expected) {
+                // Only two maxima too close to tell apart: the second barely rises above the
+                // saddle between them.
+                ++unresolved;
+                EXPECT_EQ(expected, 2) << k << " rim " << rim;
+                if (expected == 2) {
+                    EXPECT_LT(reference.maxima[1] - reference.saddle, 1e-6 * c.radius)
+                        << k << " rim " << rim;
+                }
+            }
+            for (int m = 0; m < hits.count; ++m) {
+                const ContactGeometry& g = hits.contact[m];
+                deepest_contact = std::max(deepest_contact, g.overlap);
+                if (m < static_cast<int>(reference.maxima.size())) {
+                    EXPECT_NEAR(g.overlap, reference.maxima[m], 1e-9 * c.radius)
+                        << k << " rim " << rim << " maximum " << m;
+                }
+                // The point lies overlap / 2 inside the deepest point along the radial normal,
+                // a point of the rim.
+                const Vec3 deepest = g.point + (0.5 * g.overlap) * g.normal;
+                const Frame f = frame_of(pose);
+                const Vec3 face = pose.position + ((rim == 0 ? -0.5 : 0.5) * c.length) * f.a;
+                EXPECT_NEAR(norm(deepest - face), c.radius, 1e-12) << k << " rim " << rim;
+                EXPECT_NEAR(dot(deepest - face, f.a), 0.0, 1e-12) << k << " rim " << rim;
+                EXPECT_NEAR(outside(wall.tube, deepest), g.overlap, 1e-15) << k << " rim " << rim;
+                const Vec3 radial = normalized(Vec3{deepest.x - 0.1, deepest.y - 0.1, 0.0});
+                EXPECT_NEAR(dot(g.normal, radial), 1.0, 1e-12);
+                EXPECT_EQ(g.scenario, Scenario::edge_plane);
+                if (m < static_cast<int>(reference.points.size()) &&
+                    norm(deepest - reference.points[m]) > 1e-4 * c.radius)
+                    ++flat_maxima;  // a maximum so flat that 1e-9 R of depth spans 1e-4 R
+            }
+            if (hits.count == 2) {
+                ++two_maxima;
+                if (reference.saddle > 1e-9 * c.radius) {
+                    EXPECT_TRUE(hits.saddle.touching) << k << " rim " << rim;
+                    EXPECT_NEAR(hits.saddle.overlap, reference.saddle, 1e-9 * c.radius) << k;
+                } else if (reference.saddle < -1e-9 * c.radius) {
+                    EXPECT_FALSE(hits.saddle.touching) << k << " rim " << rim;
+                }
+            }
         }
         const double surface = sampled_surface(c, pose, wall.tube);
         if (surface > 1e-12 * c.radius) {
@@ -147,9 +193,12 @@ TEST(TubeWall, RimContactsAgreeWithDenseSamplingOfTheSurface) {
     }
     EXPECT_GT(touching, 60);
     EXPECT_GT(separated, 30);
-    // Measured: 4 of ~240 poses, each a rim with two maxima within the samples' resolution.
-    std::printf("%d touching, %d separated; %d rims whose contact is at the other of two maxima\n",
-                touching, separated, other_maximum);
+    EXPECT_GT(two_maxima, 5);
+    EXPECT_LE(unresolved, 2);
+    std::printf(
+        "%d touching, %d separated; %d rims with two maxima outside the tube, %d with two "
+        "maxima too close to resolve, %d points on a flat maximum\n",
+        touching, separated, two_maxima, unresolved, flat_maxima);
 }
 
 // A vertical cylinder with its centre at rho from the axis touches along a line of its band:
@@ -164,7 +213,7 @@ TEST(TubeWall, VerticalCylinderTouchesWithBothRimsAtTheAnalyticDepth) {
     ASSERT_EQ(contacts.count, 2);
     for (int k = 0; k < 2; ++k) {
         const ContactGeometry& g = contacts.contact[k];
-        EXPECT_EQ(contacts.feature[k], k);
+        EXPECT_EQ(contacts.feature[k], 2 * k);  // the deepest maximum of rim k
         EXPECT_NEAR(g.overlap, depth, 1e-15);
         EXPECT_NEAR(g.normal.x, 0.6, 1e-12);
         EXPECT_NEAR(g.normal.y, 0.8, 1e-12);
@@ -176,20 +225,76 @@ TEST(TubeWall, VerticalCylinderTouchesWithBothRimsAtTheAnalyticDepth) {
 }
 
 // A horizontal cylinder with its axis along a radius of the tube, centre at x_c from the axis:
-// the outer rim's points farthest from the axis are (x_c + L/2, +-R) in the horizontal plane
-// (the rim's projection is the segment x = x_c + L/2, |y| <= R), so its depth is
-// hypot(x_c + L/2, R) - R_t; the inner rim stays inside.
-TEST(TubeWall, RadialCylinderTouchesWithItsOuterRimAtTheAnalyticDepth) {
+// the outer rim's projection is the segment x = x_c + L/2, |y| <= R, whose points farthest from
+// the axis are its two ends, at the depth hypot(x_c + L/2, R) - R_t: two contacts (features 2 and
+// 3), with the saddle between them at the segment's middle, x_c + L/2 - R_t deep. The inner rim
+// stays inside.
+TEST(TubeWall, FaceTurnedTowardsTheWallTouchesAtBothEndsWithTheSaddleBetween) {
     const Cylinder c{0.004, 0.012};
     const Wall wall = tube_wall(0.02);
     const double x_c = 0.0145;
     const Pose pose{{0.1 + x_c, 0.1, 0.05}, quat_from_z_to({1.0, 0.0, 0.0})};
     const WallContacts contacts = collide_wall(c, pose, wall, 1.0);
-    ASSERT_EQ(contacts.count, 1);
-    EXPECT_EQ(contacts.feature[0], 1);  // the rim at +L/2 along the axis +x
+    ASSERT_EQ(contacts.count, 2);
     const double expected = std::hypot(x_c + 0.5 * c.length, c.radius) - wall.tube.radius;
     ASSERT_GT(expected, 0.0);
-    EXPECT_NEAR(contacts.contact[0].overlap, expected, 1e-15);
+    for (int k = 0; k < 2; ++k) {
+        EXPECT_EQ(contacts.feature[k], 2 + k);
+        EXPECT_NEAR(contacts.contact[k].overlap, expected, 1e-15);
+        const Vec3 deepest = contacts.contact[k].point +
+                             (0.5 * contacts.contact[k].overlap) * contacts.contact[k].normal;
+        EXPECT_NEAR(std::fabs(deepest.y - 0.1), c.radius, 1e-12);  // an end of the segment
+    }
+    EXPECT_FALSE(contacts.saddle[0].touching);
+    ASSERT_TRUE(contacts.saddle[1].touching);
+    EXPECT_NEAR(contacts.saddle[1].overlap, x_c + 0.5 * c.length - wall.tube.radius, 1e-15);
+    EXPECT_NEAR(contacts.saddle[1].normal.x, 1.0, 1e-15);
+}
+
+// The energy of a rim is continuous in the pose where its second maximum appears: turning that
+// face through the angles where the rim's projection changes from one maximum to two, the sum
+// U(d_1) + U(d_2) - U(d_s) over the rim changes by no more than its smooth variation.
+TEST(TubeWall, RimEnergyIsContinuousWhereASecondMaximumAppears) {
+    const Cylinder c{0.004, 0.012};
+    const Wall wall = tube_wall(0.02);
+    const double x_c = 0.0145;
+    const auto energy = [&](double tilt, double turn) {
+        const Quat q = quat_from_axis_angle({0.0, 0.0, 1.0}, turn) *
+                       quat_from_axis_angle({0.0, 1.0, 0.0}, 0.5 * pi - tilt);
+        const WallContacts w = collide_wall(c, {{0.1 + x_c, 0.1, 0.05}, q}, wall, 1.0);
+        double e = 0.0;
+        for (int k = 0; k < w.count; ++k) {
+            const double d = w.contact[k].overlap;
+            e += d * d * std::sqrt(d);
+            if (w.saddle[k].touching) {
+                const double s = w.saddle[k].overlap;
+                e -= s * s * std::sqrt(s);
+            }
+        }
+        return e;
+    };
+    int counts_changed = 0;
+    int last_count = -1;
+    const int steps = 4000;
+    double largest_jump = 0.0, scale = 0.0;
+    for (const double turn : {0.0, 0.05, 0.2}) {
+        double previous = energy(0.0, turn);
+        for (int k = 1; k <= steps; ++k) {
+            const double tilt = 0.6 * k / steps;
+            const double e = energy(tilt, turn);
+            const Quat q = quat_from_axis_angle({0.0, 0.0, 1.0}, turn) *
+                           quat_from_axis_angle({0.0, 1.0, 0.0}, 0.5 * pi - tilt);
+            const int count = collide_wall(c, {{0.1 + x_c, 0.1, 0.05}, q}, wall, 1.0).count;
+            if (last_count >= 0 && count != last_count) ++counts_changed;
+            last_count = count;
+            largest_jump = std::max(largest_jump, std::fabs(e - previous));
+            scale = std::max(scale, e);
+            previous = e;
+        }
+    }
+    EXPECT_GT(counts_changed, 0);
+    // Steps of 1.5e-4 rad: a smooth energy changes by a small part of itself per step.
+    EXPECT_LT(largest_jump, 0.01 * scale);
 }
 
 // ---- The tube in the engine ----------------------------------------------------------------
@@ -252,7 +357,7 @@ double largest_escape(const Simulation& s, const Tube& tube) {
         const Cylinder c{s.radii()[p], s.lengths()[p]};
         const Pose pose{s.positions()[p], s.orientations()[p]};
         for (int rim = 0; rim < 2; ++rim)
-            largest = std::max(largest, sampled_rim(c, pose, tube, rim, 720).depth);
+            largest = std::max(largest, sampled_rim(c, pose, tube, rim, 720).deepest());
     }
     return largest;
 }
@@ -280,13 +385,16 @@ TEST(TubePour, InsertionIsInsideTheTubeAndTwoThreadsGiveTheSameBits) {
 }
 
 // The closed box's bounce energy test (walls_test.cpp) in a tube 30 mm wide: one undamped,
-// frictionless cylinder thrown sideways at 1 m/s with a random spin, 1 s. The tube does not yet
-// meet the flat walls' bounds (below 1.5 % of the starting potential energy above the floor for
-// every seed, falling more than 3-fold at half the step in the median): measured medians 1.63 %
-// at the automatic step and 1.57 % at half of it, largest 4.46 %. Single contact episodes err by
-// up to 0.8 % of that energy whatever the step, mostly one rim against the wall on a spinning,
-// tilted cylinder, where the deepest point runs along the rim. This test holds the drift to what
-// it is (below 5 %) and prints it, so that a change to the contact shows in it.
+// frictionless cylinder thrown sideways at 1 m/s with a random spin, 1 s, six seeds: the drift
+// below 1.5 % of the starting potential energy above the floor for every seed. Measured: medians
+// 0.19 % at the automatic step and 0.18 % at half of it, largest 0.53 %. The totals are sums of
+// ~50 contact episodes' errors of either sign on chaotic paths, so their median does not fall
+// with the step as cleanly as the closed box's did; each episode's does, which is what the
+// integrator's order says: the mean |change of the energy| over a contact episode (from the first
+// touching step to the first free one) falls 5-fold at half the step (0.071 % over 321 episodes,
+// 0.014 % over 337). Before the saddle term (walls/tube_wall.hpp), with one contact at each rim's
+// deepest point, the episodes where that point changed ends erred by up to 0.8 % whatever the
+// step, and the drift reached 4.5 %.
 double total_energy(const Simulation& s) {
     const double e_star = effective_youngs_modulus(s.settings().material);
     double energy = 0.0;
@@ -296,13 +404,21 @@ double total_energy(const Simulation& s) {
                   s.inertias()[p].mass * dot(s.settings().gravity, s.positions()[p]);
     }
     for (const WallContact& c : s.wall_contacts()) {
-        const double d = c.geometry.overlap;
-        energy += (8.0 / 15.0) * e_star * std::sqrt(s.radii()[c.particle]) * d * d * std::sqrt(d);
+        const double d = c.geometry.overlap, saddle = c.saddle_overlap;
+        energy += (8.0 / 15.0) * e_star * std::sqrt(s.radii()[c.particle]) *
+                  (d * d * std::sqrt(d) - saddle * saddle * std::sqrt(saddle));
     }
     return energy;
 }
 
-double tube_bounce_drift(int seed, double time_step, std::size_t& tube_steps) {
+struct BounceError {
+    double drift = 0.0;        // |E(1 s) - E(0)|, % of the potential energy above the floor
+    double episode_sum = 0.0;  // sum over contact episodes of |their change of E|, same unit
+    int episodes = 0;
+    std::size_t tube_steps = 0;  // steps touching the tube
+};
+
+BounceError tube_bounce(int seed, double time_step) {
     Config config;
     config.container.shape = "tube";
     config.particles.count = 1;
@@ -326,35 +442,59 @@ double tube_bounce_drift(int seed, double time_step, std::size_t& tube_steps) {
     s.add_particle(particle_shape(config.particles), {{0.015, 0.015, 0.05}, orientation},
                    {std::cos(angle), std::sin(angle), 0.0}, spin);
     s.compute_forces();
-    double potential = s.inertias()[0].mass * 9.81 * s.positions()[0].z;
+    const double potential = s.inertias()[0].mass * 9.81 * s.positions()[0].z;
     const double start = total_energy(s);
+    BounceError result;
+    double before = start;
+    bool in_contact = false;
     while (s.time() < 1.0) {
         s.step();
         bool tube = false;
         for (const WallContact& c : s.wall_contacts())
             tube |= s.container().names[c.wall] == "tube";
-        tube_steps += tube ? 1 : 0;
+        result.tube_steps += tube ? 1 : 0;
+        if (!s.wall_contacts().empty()) {
+            in_contact = true;
+        } else if (in_contact) {
+            const double e = total_energy(s);
+            result.episode_sum += 100.0 * std::fabs(e - before) / potential;
+            ++result.episodes;
+            before = e;
+            in_contact = false;
+        }
     }
-    return 100.0 * std::fabs(total_energy(s) - start) / potential;
+    result.drift = 100.0 * std::fabs(total_energy(s) - start) / potential;
+    return result;
 }
 
-TEST(TubeEnergy, BouncingCylinderDriftStaysWithinTheMeasuredBound) {
+TEST(TubeEnergy, BouncingCylinderInATubeKeepsItsEnergy) {
     const double dt = choose_time_step(Config{}).time_step;
     std::vector<double> coarse, fine;
+    double coarse_sum = 0.0, fine_sum = 0.0;
+    int coarse_episodes = 0, fine_episodes = 0;
     for (int seed = 1; seed <= 6; ++seed) {
-        std::size_t tube_steps = 0;
-        coarse.push_back(tube_bounce_drift(seed, dt, tube_steps));
-        EXPECT_GT(tube_steps, 40u) << seed;
-        fine.push_back(tube_bounce_drift(seed, 0.5 * dt, tube_steps));
+        const BounceError a = tube_bounce(seed, dt);
+        const BounceError b = tube_bounce(seed, 0.5 * dt);
+        EXPECT_GT(a.tube_steps, 40u) << seed;  // several impacts on the tube of ~15 steps
+        coarse.push_back(a.drift);
+        fine.push_back(b.drift);
+        coarse_sum += a.episode_sum;
+        fine_sum += b.episode_sum;
+        coarse_episodes += a.episodes;
+        fine_episodes += b.episodes;
     }
     std::sort(coarse.begin(), coarse.end());
     std::sort(fine.begin(), fine.end());
-    const double coarse_median = 0.5 * (coarse[2] + coarse[3]);
-    const double fine_median = 0.5 * (fine[2] + fine[3]);
-    std::printf("tube bounce drift: median %.4f %% (dt), %.4f %% (dt/2), largest %.4f %%\n",
-                coarse_median, fine_median, coarse.back());
-    EXPECT_LT(coarse.back(), 5.0);
-    EXPECT_LT(fine.back(), 5.0);
+    const double coarse_episode = coarse_sum / coarse_episodes;
+    const double fine_episode = fine_sum / fine_episodes;
+    std::printf(
+        "tube bounce drift: median %.4f %% (dt), %.4f %% (dt/2), largest %.4f %%; mean "
+        "|change| per contact episode %.5f %% (%d episodes), %.5f %% (%d)\n",
+        0.5 * (coarse[2] + coarse[3]), 0.5 * (fine[2] + fine[3]), coarse.back(), coarse_episode,
+        coarse_episodes, fine_episode, fine_episodes);
+    EXPECT_LT(coarse.back(), 1.5);
+    EXPECT_LT(fine.back(), 1.5);
+    EXPECT_GT(coarse_episode / fine_episode, 3.0) << coarse_episode << " " << fine_episode;
 }
 
 TEST(TubeConfig, DiameterMustHoldTwoParticleDiametersAndFitTheBox) {

@@ -334,7 +334,8 @@ double total_energy(const Simulation& s) {
                   s.inertias()[p].mass * dot(s.settings().gravity, s.positions()[p]);
     }
     for (const WallContact& c : s.wall_contacts())
-        energy += hertz(s.radii()[c.particle], c.geometry.overlap);
+        energy += hertz(s.radii()[c.particle], c.geometry.overlap) -
+                  hertz(s.radii()[c.particle], c.saddle_overlap);
     for (const PairContact& c : s.pair_contacts())
         energy += hertz(effective_radius(s.radii()[c.i], s.radii()[c.j]), c.geometry.overlap);
     return energy;

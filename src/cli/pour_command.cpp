@@ -1,4 +1,4 @@
-// `cylpack pour`: pours N cylinders into the periodic box until they settle; writes a run dir.
+// `cylpack pour`: pours N cylinders into the container until they settle; writes a run dir.
 #include <omp.h>
 
 #include <chrono>
@@ -347,12 +347,18 @@ int run_pour(const PourOptions& options) {
     try {
         io::RunLog log(directory / "log.txt");
         const Cylinder shape = particle_shape(config.particles);
-        log.line(format(
-            "cylpack pour: %lld cylinders, L/D = %.6g (R = %.6g m, L = %.6g m), box "
-            "%.6g x %.6g x %.6g m, seed %lld, output %s",
-            static_cast<long long>(config.particles.count), config.particles.aspect_ratio,
-            shape.radius, shape.length, config.box.width_x, config.box.width_y, config.box.height,
-            static_cast<long long>(config.run.seed), directory.string().c_str()));
+        const std::string container = config.container.shape == "box" ? " closed by four side walls"
+                                      : config.container.shape == "tube"
+                                          ? format(" holding a tube of diameter %.6g m",
+                                                   config.container.tube_diameter(config.box))
+                                          : " periodic in x and y";
+        log.line(
+            format("cylpack pour: %lld cylinders, L/D = %.6g (R = %.6g m, L = %.6g m), box "
+                   "%.6g x %.6g x %.6g m%s, seed %lld, output %s",
+                   static_cast<long long>(config.particles.count), config.particles.aspect_ratio,
+                   shape.radius, shape.length, config.box.width_x, config.box.width_y,
+                   config.box.height, container.c_str(), static_cast<long long>(config.run.seed),
+                   directory.string().c_str()));
         log.line(format("cylpack %s, source revision %s", CYLPACK_VERSION, source_revision()));
         if (options.force)
             log.line(format("--force: removed %zu files of the earlier run in %s", removed,
@@ -629,7 +635,8 @@ void add_pour_command(CLI::App& app, int& exit_code) {
     auto options = std::make_shared<PourOptions>();
     auto* command = app.add_subcommand(
         "pour",
-        "Pour cylinders into the periodic box until they settle; writes config.toml, "
+        "Pour cylinders into the container (the periodic box by default) until they settle; "
+        "writes config.toml, "
         "packing.csv, contacts.csv, summary.json, log.txt and VTK frames into the run directory");
     command->add_option("case", options->case_file,
                         "TOML case file (default: the paper's Table 2)");

@@ -485,6 +485,10 @@ void Simulation::compute_forces() {
     const std::size_t wall_stretch = wall_count * max_wall_features;
     const Wall* walls = container_.walls.data();
     const double wall_smoothing = settings_.flat_smoothing;
+    // A saddle's force is the elastic part of the contact law alone (walls/wall.hpp).
+    Material elastic = material;
+    elastic.normal_damping = elastic.tangential_damping = 0.0;
+    elastic.sliding_friction = elastic.rolling_friction = 0.0;
     wall_found_.resize(count * wall_stretch);
     wall_contact_start_.assign(count + 1, 0);
 #pragma omp parallel for schedule(static) num_threads(threads_)
@@ -502,6 +506,15 @@ void Simulation::compute_forces() {
                 c.wall = static_cast<std::int32_t>(w);
                 c.feature = hits.feature[k];
                 c.geometry = hits.contact[k];
+                // The saddle's elastic force, kept in c.force until the contact's own is known.
+                c.saddle_overlap = hits.saddle[k].touching ? hits.saddle[k].overlap : 0.0;
+                c.force = c.saddle_overlap > 0.0
+                              ? contact_force_wall(
+                                    hits.saddle[k],
+                                    BodyState{position_[p], velocity_[p], angular_velocity_[p],
+                                              inertia_[p].mass, radius_[p]},
+                                    WallState{}, elastic, ContactHistory{}, dt)
+                              : ContactForce{};
             }
         }
         wall_contact_start_[p + 1] = touching;
@@ -530,8 +543,13 @@ void Simulation::compute_forces() {
                                        old->feature == c.feature
                                    ? old->force.history
                                    : ContactHistory{};
+            const ContactForce saddle = c.force;
             c.force =
                 contact_force_wall(c.geometry, body, WallState{}, material, c.history_before, dt);
+            if (c.saddle_overlap > 0.0) {  // pulls towards the wall where the saddle lies out
+                c.force.force_on_i -= saddle.force_on_i;
+                c.force.torque_on_i -= saddle.torque_on_i;
+            }
         }
     }
 

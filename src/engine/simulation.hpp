@@ -157,6 +157,9 @@ struct WallContact {
     std::int32_t wall = 0;
     std::int32_t feature = 0;
     ContactGeometry geometry;
+    // Depth (m) of the saddle whose elastic force this contact's force includes, pulling towards
+    // the wall (walls/wall.hpp); 0 where none. The wall's elastic energy counts -U of it.
+    double saddle_overlap = 0.0;
     ContactHistory history_before;  // carried from the previous step (zero for a new contact)
     ContactForce force;             // this step's; force.history is carried to the next step
 };

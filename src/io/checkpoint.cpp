@@ -231,6 +231,7 @@ void write_payload(Writer& w, const Checkpoint& c) {
         w.value(contact.wall);
         w.value(contact.feature);
         w.geometry(contact.geometry);
+        w.value(contact.saddle_overlap);
         w.history(contact.history_before);
         w.force(contact.force);
     }
@@ -272,12 +273,13 @@ Checkpoint read_payload(Reader& r) {
         p.history_before = r.history("pair contact history");
         p.force = r.force("pair contact force");
     }
-    s.wall_contacts.resize(r.count("wall contacts", 12 + geometry_bytes + 24 + force_bytes));
+    s.wall_contacts.resize(r.count("wall contacts", 12 + geometry_bytes + 8 + 24 + force_bytes));
     for (WallContact& w : s.wall_contacts) {
         w.particle = r.value<std::int32_t>("wall contact particle");
         w.wall = r.value<std::int32_t>("wall contact wall");
         w.feature = r.value<std::int32_t>("wall contact feature");
         w.geometry = r.geometry("wall contact geometry");
+        w.saddle_overlap = r.value<double>("wall contact saddle overlap");
         w.history_before = r.history("wall contact history");
         w.force = r.force("wall contact force");
     }

@@ -22,7 +22,7 @@
 //     contacts  u64 count, then per pair: i i32, j i32, geometry, history_before, force
 //     walls     u64 count, then per touching wall contact, sorted by (particle, wall, feature):
 //               particle i32, wall i32 (index into the container's walls), feature i32,
-//               geometry, history_before, force
+//               geometry, saddle_overlap f64, history_before, force
 //   geometry = touching u8, scenario u8, overlap f64, normal 3 f64, point 3 f64
 //   history  = tangential_displacement 3 f64
 //   force    = force_on_i, torque_on_i, torque_on_j 3 f64 each, history, normal_force f64,

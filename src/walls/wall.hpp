@@ -6,7 +6,10 @@
 // A wall contact follows the conventions of contact/contact_geometry.hpp with the particle as
 // body i: the normal points from the particle into the wall, and the wall is at rest. One wall
 // may touch a particle at several places at once (features, numbered from 0 in a fixed order),
-// each a contact with its own tangential history; a flat wall has one.
+// each a contact with its own tangential history; a flat wall has one, the tube up to two per rim.
+// A contact may carry a saddle (tube_wall.hpp): a point whose elastic force, undamped and
+// frictionless, is subtracted from the contact's, so that the wall's energy stays continuous
+// where two contacts merge.
 #pragma once
 
 #include <cstdint>
@@ -26,11 +29,12 @@ struct Wall {
 };
 
 // The most contacts one wall makes with one particle.
-inline constexpr int max_wall_features = 2;
+inline constexpr int max_wall_features = 4;
 
 struct WallContacts {
     int count = 0;
     ContactGeometry contact[max_wall_features];
+    ContactGeometry saddle[max_wall_features];     // of contact[k]; touching where it acts
     std::uint8_t feature[max_wall_features] = {};  // of contact[k], in increasing order
 };
 
@@ -48,7 +52,8 @@ CYLPACK_HD bool wall_may_touch(const Wall& wall, Vec3 centre, double bounding_ra
 
 // The contacts of a cylinder with the wall, touching ones only, by increasing feature;
 // kappa = material.flat_smoothing (0: the exact contact) for a plane; the tube's exact contact is
-// energy-consistent as it is (tube_wall.hpp), one feature per rim.
+// energy-consistent as it is (tube_wall.hpp): features 2 rim + k for the k-th deepest maximum of
+// each rim.
 CYLPACK_HD WallContacts collide_wall(const Cylinder& cylinder, const Pose& pose, const Wall& wall,
                                      double kappa) {
     WallContacts result;
@@ -64,11 +69,13 @@ CYLPACK_HD WallContacts collide_wall(const Cylinder& cylinder, const Pose& pose,
         }
         case WallShape::tube:
             for (int rim = 0; rim < 2; ++rim) {
-                const ContactGeometry g = collide_tube_rim(cylinder, pose, wall.tube, rim);
-                if (!g.touching) continue;
-                result.contact[result.count] = g;
-                result.feature[result.count] = static_cast<std::uint8_t>(rim);
-                ++result.count;
+                const TubeRimContacts hits = collide_tube_rim(cylinder, pose, wall.tube, rim);
+                for (int k = 0; k < hits.count; ++k) {
+                    result.contact[result.count] = hits.contact[k];
+                    if (k == 1) result.saddle[result.count] = hits.saddle;
+                    result.feature[result.count] = static_cast<std::uint8_t>(2 * rim + k);
+                    ++result.count;
+                }
             }
             break;
     }
