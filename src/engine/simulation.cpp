@@ -269,16 +269,22 @@ void Simulation::insert_particles(const Config& config) {
             done = true;
         }
         if (!done) {
-            const double region =
-                width_x * width_y * (config.box.height - config.insertion.fill_bottom);
+            const double fill_height = config.box.height - config.insertion.fill_bottom;
+            const bool tube = settings_.container == ContainerShape::tube;
+            const double tube_diameter = settings_.tube_diameter;
+            const double region = (tube ? 0.25 * std::numbers::pi * tube_diameter * tube_diameter
+                                        : width_x * width_y) *
+                                  fill_height;
+            const std::string where =
+                tube ? format("the tube of diameter %.4g m x %.4g m", tube_diameter, fill_height)
+                     : format("%.4g x %.4g x %.4g m", width_x, width_y, fill_height);
             throw SetupError(format(
-                "insertion: placed only %zu of %zu particles in the fill region %.4g x %.4g x "
-                "%.4g m (from insertion.fill_bottom = %.4g m to box.height = %.4g m) after %lld "
+                "insertion: placed only %zu of %zu particles in the fill region %s (from "
+                "insertion.fill_bottom = %.4g m to box.height = %.4g m) after %lld "
                 "random tries; the requested cylinders would fill %.1f %% of it, and random "
                 "placement of randomly oriented cylinders jams far below dense packing: raise "
                 "box.height or lower particles.count",
-                placed.size(), count, width_x, width_y,
-                config.box.height - config.insertion.fill_bottom, config.insertion.fill_bottom,
+                placed.size(), count, where.c_str(), config.insertion.fill_bottom,
                 config.box.height, static_cast<long long>(attempts),
                 100.0 * static_cast<double>(count) * volume(shape) / region));
         }
