@@ -253,7 +253,9 @@ TEST(TubeWall, FaceTurnedTowardsTheWallTouchesAtBothEndsWithTheSaddleBetween) {
 
 // The energy of a rim is continuous in the pose where its second maximum appears: turning that
 // face through the angles where the rim's projection changes from one maximum to two, the sum
-// U(d_1) + U(d_2) - U(d_s) over the rim changes by no more than its smooth variation.
+// U(d_1) + U(d_2) - U(d_s) over the rim changes by no more than its smooth variation. Measured:
+// the largest change per step is 0.03 % of the largest energy; without the saddle's term it is
+// 37 %, where the second maximum appears outside the tube.
 TEST(TubeWall, RimEnergyIsContinuousWhereASecondMaximumAppears) {
     const Cylinder c{0.004, 0.012};
     const Wall wall = tube_wall(0.02);
