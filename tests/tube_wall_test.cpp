@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "io/checkpoint.hpp"
 #include "io/config.hpp"
 #include "io/run_output.hpp"
 #include "support/resting_depth.hpp"
@@ -384,6 +385,32 @@ TEST(TubePour, InsertionIsInsideTheTubeAndTwoThreadsGiveTheSameBits) {
     EXPECT_EQ(io::contacts_csv(one), io::contacts_csv(two));
     // Nothing went through the wall beyond the contact depths.
     EXPECT_LT(largest_escape(one, tube), 0.1 * one.lengths()[0]);
+}
+
+// Stopped while particles touch the tube, written to a checkpoint's bytes, read back and restored
+// on another thread count: the rest of the run is the same bits as the uninterrupted one.
+TEST(TubePour, ResumeThroughACheckpointIsBitIdentical) {
+    Config config = tube_pour();
+    config.run.max_steps = 2400;
+    Simulation whole = make_pour(config, 1);
+    whole.run();
+    Config first_part = config;
+    first_part.run.max_steps = 1200;
+    Simulation first = make_pour(first_part, 2);
+    first.run();
+    std::size_t tube_contacts = 0;
+    for (const WallContact& c : first.wall_contacts())
+        tube_contacts += first.container().names[c.wall] == "tube" ? 1 : 0;
+    ASSERT_GT(tube_contacts, 0u);
+    const std::string bytes = io::serialize_checkpoint({to_toml(config), 1.0, first.state()});
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.threads = 1;
+    Simulation resumed(settings);
+    resumed.restore(io::parse_checkpoint(bytes, "memory").state);
+    resumed.run();
+    EXPECT_EQ(resumed.step_count(), 2400);
+    EXPECT_EQ(io::packing_csv(whole), io::packing_csv(resumed));
+    EXPECT_EQ(io::contacts_csv(whole), io::contacts_csv(resumed));
 }
 
 // The closed box's bounce energy test (walls_test.cpp) in a tube 30 mm wide: one undamped,
