@@ -21,6 +21,7 @@
 
 #include "contact/cylinder_cylinder.hpp"
 #include "contact/cylinder_plane.hpp"
+#include "contact/warm_start.hpp"
 #include "geometry/smoothed_cylinder.hpp"
 
 namespace cylpack {
@@ -76,9 +77,10 @@ CYLPACK_HD void newton_direction(const Cylinder& ci, Vec3 ai, const Cylinder& cj
     }
 }
 
-// Moves n by the Newton step, halving it while f_s does not decrease (at most 12 times). Returns
-// false where no step helps or its predicted decrease is below the rounding of f_s (such a step is
-// taken): n is then the minimiser to rounding.
+// Moves n by the Newton step, halving it while f_s does not decrease (at most 50 times: near the
+// edge of a flat cone a Newton step of a nearly singular Hessian can overshoot by many orders of
+// magnitude). Returns false where no step helps or its predicted decrease is below the rounding of
+// f_s (such a step is taken): n is then the minimiser to rounding.
 CYLPACK_HD bool newton_update(const Cylinder& ci, Vec3 ai, const Cylinder& cj, Vec3 aj, Vec3 offset,
                               const FlatSmoothing& si, const FlatSmoothing& sj, double size,
                               Vec3& n, SmoothedOverlap& at) {
@@ -88,7 +90,7 @@ CYLPACK_HD bool newton_update(const Cylinder& ci, Vec3 ai, const Cylinder& cj, V
     const double slope = dot(at.gradient, e1) * step1 + dot(at.gradient, e2) * step2;
     if (!(slope < 0.0)) return false;
     const double rounding = 1e-16 * size;
-    for (int halving = 0; halving < 12; ++halving) {
+    for (int halving = 0; halving < 50; ++halving) {
         const Vec3 trial = normalized(n + step1 * e1 + step2 * e2);
         const SmoothedOverlap next = smoothed_overlap(ci, ai, cj, aj, offset, trial, si, sj);
         if (-slope <= rounding) {  // at the rounding floor: take it, report no progress
@@ -171,14 +173,41 @@ CYLPACK_HD double extent_depth_derivative(const Cylinder& c, const SmoothedSuppo
                                             : 0.0;
 }
 
+// Newton in n and in D together, from n and depth (di, dj the angles of depth, `at` f_s at n with
+// them); the angles follow D, and factor is 1 / (1 - d f_s / d D) at the end. Returns whether the
+// step and the change of D fell below their tolerances within the iteration limit.
+CYLPACK_HD bool solve_fixed_point(const Cylinder& ci, Vec3 ai, const Cylinder& cj, Vec3 aj,
+                                  Vec3 offset, double kappa, double size, Vec3& n, double& depth,
+                                  DepthSmoothing& di, DepthSmoothing& dj, SmoothedOverlap& at,
+                                  double& factor) {
+    for (int iteration = 0; iteration < 60; ++iteration) {
+        const bool aligned = norm(reject(at.gradient, n)) <= 1e-13 * size;
+        const bool moved = !aligned && newton_update(ci, ai, cj, aj, offset, di.smoothing,
+                                                     dj.smoothing, size, n, at);
+        const double slope = extent_depth_derivative(ci, at.support_i, di) +
+                             extent_depth_derivative(cj, at.support_j, dj);
+        factor = 1.0 / (1.0 - slope);
+        const double change = (at.value - depth) * factor;
+        depth += change;
+        if (!moved && std::fabs(change) <= 1e-15 * size) return true;
+        di = depth_smoothing(ci, depth, kappa);
+        dj = depth_smoothing(cj, depth, kappa);
+        at = smoothed_overlap(ci, ai, cj, aj, offset, n, di.smoothing, dj.smoothing);
+    }
+    return false;
+}
+
 }  // namespace smoothed_detail
 
 // The contact between cylinders i and j (centres, unit axes; hint as in collide_with_axes) for the
 // force law: depth, normal, point and force factor of the smoothed bodies; the scenario label is
 // collide's. kappa: material.flat_smoothing, in (0, 1].
+// warm (optional; set for touching pairs): what warm_smoothed_contact (below) needs of this full
+// search at the pair's next step.
 CYLPACK_HD ContactGeometry smoothed_collide_with_axes(const Cylinder& ci, Vec3 xi, Vec3 ai,
                                                       const Cylinder& cj, Vec3 xj, Vec3 aj,
-                                                      SeparationHint& hint, double kappa) {
+                                                      SeparationHint& hint, double kappa,
+                                                      WarmStart* warm = nullptr) {
     using namespace smoothed_detail;
     const Vec3 offset = xj - xi;
     const double reach = bounding_radius(ci) + bounding_radius(cj);
@@ -201,6 +230,9 @@ CYLPACK_HD ContactGeometry smoothed_collide_with_axes(const Cylinder& ci, Vec3 x
         if (near.value[k] <= near.level(depth) &&
             dot(near.normal[k], n) < NearMinima::cluster_cosine)
             starts[start_count++] = near.normal[k];
+    if (warm)
+        *warm = {start_count == 0 ? near.level(depth) : -HUGE_VAL, SupportZone::rim,
+                 SupportZone::rim};
     if (start_count == 0 && !in_flat_cone(at.support_i) && !in_flat_cone(at.support_j)) {
         // Rim on rim and alone: the exact depth is the fixed point, the force the Hertz force.
         result.point = xi + 0.5 * (at.support_i.point + offset + at.support_j.point);
@@ -211,20 +243,7 @@ CYLPACK_HD ContactGeometry smoothed_collide_with_axes(const Cylinder& ci, Vec3 x
     // places the depth is the lower of the two and stays continuous.
     double factor = 1.0;
     for (int pass = 0; pass < 2; ++pass) {
-        for (int iteration = 0; iteration < 60; ++iteration) {
-            const bool aligned = norm(reject(at.gradient, n)) <= 1e-13 * size;
-            const bool moved = !aligned && newton_update(ci, ai, cj, aj, offset, di.smoothing,
-                                                         dj.smoothing, size, n, at);
-            const double slope = extent_depth_derivative(ci, at.support_i, di) +
-                                 extent_depth_derivative(cj, at.support_j, dj);
-            factor = 1.0 / (1.0 - slope);
-            const double change = (at.value - depth) * factor;
-            depth += change;
-            if (!moved && std::fabs(change) <= 1e-15 * size) break;
-            di = depth_smoothing(ci, depth, kappa);
-            dj = depth_smoothing(cj, depth, kappa);
-            at = smoothed_overlap(ci, ai, cj, aj, offset, n, di.smoothing, dj.smoothing);
-        }
+        solve_fixed_point(ci, ai, cj, aj, offset, kappa, size, n, depth, di, dj, at, factor);
         bool switched = false;
         for (int k = 0; k < start_count && pass == 0; ++k) {
             const SmoothedMinimum other = minimise_smoothed_overlap(
@@ -242,7 +261,50 @@ CYLPACK_HD ContactGeometry smoothed_collide_with_axes(const Cylinder& ci, Vec3 x
     result.normal = n;
     result.point = xi + 0.5 * (at.support_i.point + offset + at.support_j.point);
     result.force_factor = factor;
+    if (warm) {
+        warm->zone_i = at.support_i.zone;
+        warm->zone_j = at.support_j.zone;
+    }
     return result;
+}
+
+// The same contact for a pair that touched at the last step, solved from that step's contact
+// (`last`, and `warm` as it left) instead of by collide's global search. motion: an upper bound on
+// how much any support extent or n.d of the pair changed since that step (the sum over the two
+// bodies of |displacement| + bounding radius * |change of the unit axis|). warm.level less motion
+// is then a lower bound, at the present poses, on f at every direction outside the basin of the
+// last full search, and the smoothed overlap is at least f: where the minimum refined from the
+// last normal lies below it, no other basin can hold a lower one, and the full search would refine
+// the same basin. A change of the support zones (where two minima of the smoothed overlap can
+// trade places inside one basin of f) is left to the full search too. Returns false, leaving
+// `result` unspecified and `warm` as it was, where it does not accept: Newton did not converge, the
+// pair no longer touches, the depth reached the bound, or the zones changed; the caller then runs
+// smoothed_collide_with_axes. The scenario label is carried from `last`.
+CYLPACK_HD bool warm_smoothed_contact(const Cylinder& ci, Vec3 xi, Vec3 ai, const Cylinder& cj,
+                                      Vec3 xj, Vec3 aj, const ContactGeometry& last,
+                                      WarmStart& warm, double motion, double kappa,
+                                      ContactGeometry& result) {
+    using namespace smoothed_detail;
+    const double level = warm.level - motion;
+    if (!(level > last.overlap)) return false;
+    const Vec3 offset = xj - xi;
+    const double size = ci.radius + cj.radius + ci.length + cj.length;
+    Vec3 n = last.normal;
+    double depth = last.overlap, factor = 1.0;
+    DepthSmoothing di = depth_smoothing(ci, depth, kappa), dj = depth_smoothing(cj, depth, kappa);
+    SmoothedOverlap at = smoothed_overlap(ci, ai, cj, aj, offset, n, di.smoothing, dj.smoothing);
+    if (!solve_fixed_point(ci, ai, cj, aj, offset, kappa, size, n, depth, di, dj, at, factor))
+        return false;
+    if (!(at.value > 0.0) || !(at.value < level - 1e-12 * size)) return false;
+    if (at.support_i.zone != warm.zone_i || at.support_j.zone != warm.zone_j) return false;
+    warm.level = level;
+    result.touching = true;
+    result.overlap = at.value;
+    result.normal = n;
+    result.point = xi + 0.5 * (at.support_i.point + offset + at.support_j.point);
+    result.scenario = last.scenario;
+    result.force_factor = factor;
+    return true;
 }
 
 CYLPACK_HD ContactGeometry smoothed_collide(const Cylinder& ci, const Pose& pose_i,

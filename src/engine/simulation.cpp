@@ -390,24 +390,42 @@ void Simulation::compute_forces() {
     // in 10 out of a per-candidate array (a rod bed has 40-60 candidates per particle), which
     // was a cache miss per contact.
 
-    // Each particle's unit axis once, as collide() would compute it for every pair it is in.
+    // Each particle's unit axis once, as collide() would compute it for every pair it is in, and
+    // how far its support extents can have moved since the last force computation.
     unit_axis_.resize(count);
+    const bool warm_start =
+        settings_.warm_start && settings_.flat_smoothing > 0.0 && last_position_.size() == count;
+    motion_bound_.resize(count);
 #pragma omp parallel for schedule(static) num_threads(threads_)
-    for (std::ptrdiff_t p = 0; p < signed_count; ++p)
+    for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
         unit_axis_[p] = normalized(axis(Pose{position_[p], orientation_[p]}));
+        motion_bound_[p] = warm_start
+                               ? norm(box.minimum_image(position_[p] - last_position_[p])) +
+                                     bounding_radius_[p] * norm(unit_axis_[p] - last_unit_axis_[p])
+                               : HUGE_VAL;
+    }
+    last_position_ = position_;
+    last_unit_axis_ = unit_axis_;
     constexpr std::ptrdiff_t narrow_block = 256;
     const std::ptrdiff_t block_count = (candidate_count + narrow_block - 1) / narrow_block;
     touching_.resize(candidates.size());
     merge_offset_.assign(static_cast<std::size_t>(block_count) + 1, 0);
     const bool use_hints = settings_.separation_cache;
     const double smoothing = settings_.flat_smoothing;
-    std::int64_t cached_separations = 0;
+    std::int64_t cached_separations = 0, warm_starts = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) \
-    reduction(+ : cached_separations)
+    reduction(+ : cached_separations, warm_starts)
     for (std::ptrdiff_t b = 0; b < block_count; ++b) {
         const std::ptrdiff_t first = b * narrow_block;
         const std::ptrdiff_t end = std::min(candidate_count, first + narrow_block);
         std::ptrdiff_t packed = first;
+        // The last step's contacts (sorted by (i, j), as the candidates are), walked alongside.
+        auto last = contacts_.cbegin();
+        if (warm_start && first < end)
+            last = std::lower_bound(contacts_.cbegin(), contacts_.cend(), candidates[first],
+                                    [](const PairContact& c, const CandidatePair& p) {
+                                        return c.i < p.i || (c.i == p.i && c.j < p.j);
+                                    });
         for (std::ptrdiff_t k = first; k < end; ++k) {
             const CandidatePair pair = candidates[k];
             const Vec3 x_i = position_[pair.i];
@@ -416,13 +434,37 @@ void Simulation::compute_forces() {
             const SeparationHint before = hint;
             const Cylinder shape_i{radius_[pair.i], length_[pair.i]};
             const Cylinder shape_j{radius_[pair.j], length_[pair.j]};
+            TouchingPair& out = touching_[packed];
+            if (warm_start) {
+                while (last != contacts_.cend() &&
+                       (last->i < pair.i || (last->i == pair.i && last->j < pair.j)))
+                    ++last;
+                if (last != contacts_.cend() && last->i == pair.i && last->j == pair.j) {
+                    out.warm = last->warm;
+                    if (warm_smoothed_contact(shape_i, x_i, unit_axis_[pair.i], shape_j, x_j,
+                                              unit_axis_[pair.j], last->geometry, out.warm,
+                                              motion_bound_[pair.i] + motion_bound_[pair.j],
+                                              smoothing, out.geometry)) {
+                        out.i = pair.i;
+                        out.j = pair.j;
+                        ++packed;
+                        ++warm_starts;
+                        continue;
+                    }
+                }
+            }
             const ContactGeometry geometry =
                 smoothing > 0.0
                     ? smoothed_collide_with_axes(shape_i, x_i, unit_axis_[pair.i], shape_j, x_j,
-                                                 unit_axis_[pair.j], hint, smoothing)
+                                                 unit_axis_[pair.j], hint, smoothing, &out.warm)
                     : collide_with_axes(shape_i, x_i, unit_axis_[pair.i], shape_j, x_j,
                                         unit_axis_[pair.j], hint);
-            if (geometry.touching) touching_[packed++] = {pair.i, pair.j, geometry};
+            if (geometry.touching) {
+                out.i = pair.i;
+                out.j = pair.j;
+                out.geometry = geometry;
+                ++packed;
+            }
             if (!use_hints) hint = SeparationHint{};
             // A nonzero hint left as it was proved the separation (or the bounding spheres were
             // apart); counted for the diagnostics only.
@@ -436,6 +478,7 @@ void Simulation::compute_forces() {
     ++timings_.force_computations;
     timings_.candidate_pairs += candidate_count;
     timings_.cached_separations += cached_separations;
+    timings_.warm_starts += warm_starts;
 
     // Touching pairs in (i, j) order, with the history of the same pair from the last step
     // (both arrays sorted by (i, j)). A prefix sum over the blocks places their touching pairs,
@@ -462,6 +505,7 @@ void Simulation::compute_forces() {
             contact.i = pair.i;
             contact.j = pair.j;
             contact.geometry = pair.geometry;
+            contact.warm = pair.warm;
             while (old != previous_contacts_.end() && before(*old, pair)) ++old;
             contact.history_before =
                 old != previous_contacts_.end() && old->i == pair.i && old->j == pair.j
@@ -874,6 +918,13 @@ void Simulation::restore(const SimulationState& s) {
     kinetic_energy_of_ = s.particle_kinetic_energy;
     contacts_ = s.pair_contacts;
     wall_contacts_ = s.wall_contacts;
+    if (s.forces_ready) {
+        // The poses of the last force computation, as an uninterrupted run holds them.
+        last_position_ = position_;
+        last_unit_axis_.resize(n);
+        for (std::size_t p = 0; p < n; ++p)
+            last_unit_axis_[p] = normalized(axis(Pose{position_[p], orientation_[p]}));
+    }
     skin_ = s.skin;
     grid_built_ = s.grid_built;
     if (grid_built_) {

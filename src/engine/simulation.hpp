@@ -52,6 +52,7 @@
 #include "contact/contact_geometry.hpp"
 #include "contact/cylinder_plane.hpp"
 #include "contact/separation_hint.hpp"
+#include "contact/warm_start.hpp"
 #include "engine/neighbor_grid.hpp"
 #include "engine/rigid_body.hpp"
 #include "geometry/cylinder.hpp"
@@ -117,6 +118,12 @@ struct SimulationSettings {
     // step (temporal coherence). It only short-cuts a proof of separation, so the results are the
     // same bits with it off; the switch is there for the test that shows it and for benchmarks.
     bool separation_cache = true;
+    // With flat_smoothing > 0, solve a pair that touched at the last step from that step's contact
+    // when a bound on the motion since proves that no other basin can hold a lower minimum
+    // (warm_smoothed_contact in contact/smoothed_contact.hpp), instead of the global search. The
+    // result is the same fixed point to the solver's tolerance, not the same bits; the switch is
+    // for the test that compares the two and for benchmarks.
+    bool warm_start = true;
     // kappa of the contact law's domes and barrels (material.flat_smoothing,
     // contact/smoothed_contact.hpp); 0 = the contact-section point of collide().
     double flat_smoothing = 1.0;
@@ -145,6 +152,7 @@ struct PairContact {
     std::int32_t i = 0;
     std::int32_t j = 0;
     ContactGeometry geometry;
+    WarmStart warm;                 // for this pair's next step (contact/smoothed_contact.hpp)
     ContactHistory history_before;  // carried from the previous step (zero for a new contact)
     ContactForce force;             // this step's; force.history is carried to the next step
 };
@@ -217,6 +225,7 @@ struct StepTimings {
     std::int64_t force_computations = 0;
     std::int64_t candidate_pairs = 0;     // summed over force computations
     std::int64_t cached_separations = 0;  // candidates rejected by their cached axis
+    std::int64_t warm_starts = 0;         // touching pairs solved from their last step's contact
     std::int64_t touching_pairs = 0;
     double total() const {
         return integration + neighbor_search + narrow_phase + contact_merge + contact_law +
@@ -361,10 +370,16 @@ class Simulation {
     NeighborGrid grid_;
     double skin_ = 0.0;
     std::vector<Vec3> unit_axis_;  // per particle, this step's normalized(axis(pose))
+    // Per particle, the position and unit axis at the last force computation, and the bound on
+    // the change of its support extents since: |displacement| + bounding radius * |axis change|
+    // (the warm start's certificate, SimulationSettings::warm_start). Empty before the first.
+    std::vector<Vec3> last_position_, last_unit_axis_;
+    std::vector<double> motion_bound_;
     // A touching candidate pair as the narrow phase leaves it for the merge.
     struct TouchingPair {
         std::int32_t i, j;
         ContactGeometry geometry;
+        WarmStart warm;
     };
     // Per block of candidates, its touching pairs packed at the front of the block's stretch.
     std::vector<TouchingPair> touching_;

@@ -62,6 +62,11 @@ class Writer {
         vec(g.normal);
         vec(g.point);
     }
+    void warm_start(const WarmStart& w) {
+        value(w.level);
+        value(static_cast<std::uint8_t>(w.zone_i));
+        value(static_cast<std::uint8_t>(w.zone_j));
+    }
     void history(const ContactHistory& h) { vec(h.tangential_displacement); }
     void force(const ContactForce& f) {
         vec(f.force_on_i);
@@ -166,6 +171,19 @@ class Reader {
         g.point = vec(field);
         return g;
     }
+    WarmStart warm_start(const char* field) {
+        WarmStart w;
+        w.level = value<double>(field);
+        const auto zone = [&] {
+            const auto code = value<std::uint8_t>(field);
+            if (code > static_cast<std::uint8_t>(SupportZone::rim))
+                fail(std::string("support zone code ") + std::to_string(code) + " in " + field);
+            return static_cast<SupportZone>(code);
+        };
+        w.zone_i = zone();
+        w.zone_j = zone();
+        return w;
+    }
     ContactHistory history(const char* field) { return {vec(field)}; }
     ContactForce force(const char* field) {
         ContactForce f;
@@ -188,6 +206,7 @@ class Reader {
 };
 
 constexpr std::size_t geometry_bytes = 2 + 7 * sizeof(double);
+constexpr std::size_t warm_start_bytes = sizeof(double) + 2;
 constexpr std::size_t force_bytes = 16 * sizeof(double) + 1;
 
 void write_payload(Writer& w, const Checkpoint& c) {
@@ -222,6 +241,7 @@ void write_payload(Writer& w, const Checkpoint& c) {
         w.value(p.i);
         w.value(p.j);
         w.geometry(p.geometry);
+        w.warm_start(p.warm);
         w.history(p.history_before);
         w.force(p.force);
     }
@@ -265,11 +285,13 @@ Checkpoint read_payload(Reader& r) {
     s.particle_kinetic_energy = r.doubles("particle_kinetic_energy");
     s.grid_positions_at_build = r.vecs("grid_positions_at_build");
     s.settling_window = r.doubles("settling_window");
-    s.pair_contacts.resize(r.count("pair contacts", 8 + geometry_bytes + 24 + force_bytes));
+    s.pair_contacts.resize(
+        r.count("pair contacts", 8 + geometry_bytes + warm_start_bytes + 24 + force_bytes));
     for (PairContact& p : s.pair_contacts) {
         p.i = r.value<std::int32_t>("pair contact i");
         p.j = r.value<std::int32_t>("pair contact j");
         p.geometry = r.geometry("pair contact geometry");
+        p.warm = r.warm_start("pair contact warm start");
         p.history_before = r.history("pair contact history");
         p.force = r.force("pair contact force");
     }

@@ -19,11 +19,14 @@
 //               angular_momentum (WORLD), angular_velocity, force, torque (3 f64); orientation
 //               (4 f64, w x y z); particle_kinetic_energy (f64); grid_positions_at_build
 //               (3 f64); settling_window (f64)
-//     contacts  u64 count, then per pair: i i32, j i32, geometry, history_before, force
+//     contacts  u64 count, then per pair: i i32, j i32, geometry, warm start, history_before,
+//               force
 //     walls     u64 count, then per touching wall contact, sorted by (particle, wall, feature):
 //               particle i32, wall i32 (index into the container's walls), feature i32,
 //               geometry, saddle_overlap f64, history_before, force
 //   geometry = touching u8, scenario u8, overlap f64, normal 3 f64, point 3 f64
+//   warm start = level f64 (m; -inf for none), support zone of i u8, of j u8 (0 dome, 1 barrel,
+//              2 rim): the energy-consistent contact's state for the next step (WarmStart)
 //   history  = tangential_displacement 3 f64
 //   force    = force_on_i, torque_on_i, torque_on_j 3 f64 each, history, normal_force f64,
 //              tangential_force 3 f64, sliding u8

@@ -205,6 +205,7 @@ std::string summary_json(const RunSummary& summary, const RunDescription& d, con
         static_cast<double>(std::max<std::int64_t>(1, t.force_computations));
     j["mean_candidate_pairs"] = static_cast<double>(t.candidate_pairs) / computations;
     j["mean_cached_separations"] = static_cast<double>(t.cached_separations) / computations;
+    j["mean_warm_starts"] = static_cast<double>(t.warm_starts) / computations;
     // Provenance: the binary that wrote this summary (a resumed run's earlier sessions are in
     // log.txt, which every session starts with its own revision).
     j["cylpack_version"] = CYLPACK_VERSION;
