@@ -365,9 +365,10 @@ TEST(PourCommand, DiskFullDuringTheReportFailsThePourAndSaysSo) {
 
 // A disk full when the pour writes checkpoint.bin and when it writes contacts.csv, simulated
 // without root as above: "<name>.tmp" is made beforehand a symbolic link to /dev/full, where
-// every write fails with ENOSPC. Each pour exits 1 naming the file and the reason, and leaves
-// no .tmp behind (they were left, 0 bytes or partial); a contacts.csv that could not be written
-// is not there under its final name, and neither is the summary.json that would count it.
+// every write fails with ENOSPC. Each pour exits 1 naming the file and the reason (on stderr and
+// in log.txt), and leaves no .tmp behind (they were left, 0 bytes or partial); a contacts.csv
+// that could not be written is not there under its final name, and neither is the summary.json
+// that would count it.
 TEST(PourCommand, DiskFullLeavesNoTemporaryCheckpointOrContacts) {
     for (const std::string name : {"checkpoint.bin", "contacts.csv"}) {
         const auto directory = fresh_directory("disk_full_" + name);
@@ -381,11 +382,13 @@ TEST(PourCommand, DiskFullLeavesNoTemporaryCheckpointOrContacts) {
                       log),
                   1)
             << read_file(log);
+        const std::string reason =
+            "cannot write " + (directory / (name + ".tmp")).string() + ": No space left on device";
         const std::string text = read_file(log);
-        EXPECT_NE(text.find("cannot write " + (directory / (name + ".tmp")).string() +
-                            ": No space left on device"),
-                  std::string::npos)
-            << text;
+        EXPECT_NE(text.find(reason), std::string::npos) << text;
+        // The run's own log says it too, not only stderr.
+        const std::string run_log = read_file(directory / "log.txt");
+        EXPECT_NE(run_log.find(reason), std::string::npos) << run_log;
         for (const std::string& file : file_names(directory))
             EXPECT_FALSE(file.ends_with(".tmp")) << name << ": " << file;
         if (name == "contacts.csv") {
@@ -540,12 +543,13 @@ TEST(PourCommand, FinishedRunIsReplacedOnlyWithForceAndOnlyItsFilesGo) {
 TEST(PourCommand, StoppedRunRecordsTheContactsItLists) {
     const auto directory = fresh_directory("stopped_counts");
     const auto log = directory.string() + ".out";
-    EXPECT_NE(run("--set particles.count=200 --set box.width_x=0.06 --set box.width_y=0.06 "
+    // A run stopped on a simulation error is a run that failed: exit status 1 (DESIGN.md).
+    EXPECT_EQ(run("--set particles.count=200 --set box.width_x=0.06 --set box.width_y=0.06 "
                   "--set box.height=0.5 --set insertion.initial_speed=60 --threads 1 "
                   "--no-analysis --out " +
                       directory.string(),
                   log),
-              0);
+              1);
     const auto summary = nlohmann::json::parse(read_file(directory / "summary.json"));
     ASSERT_EQ(summary["settle_reason"], "error") << read_file(log);
     std::size_t pairs = 0, walls = 0;
@@ -570,10 +574,10 @@ TEST(PourCommand, RunawayNamesCheckpointBinOnlyWhenItExists) {
     for (const bool every_step : {false, true}) {
         const auto directory = fresh_directory(every_step ? "runaway_checkpoints" : "runaway");
         const auto log = directory.string() + ".out";
-        EXPECT_NE(run(runaway + "--set run.checkpoint_interval=" + (every_step ? "1e-6" : "0.1") +
+        EXPECT_EQ(run(runaway + "--set run.checkpoint_interval=" + (every_step ? "1e-6" : "0.1") +
                           " --out " + directory.string(),
                       log),
-                  0);
+                  1);
         const std::string text = read_file(log);
         ASSERT_NE(text.find("run stopped: overlap"), std::string::npos) << text;
         EXPECT_NE(text.find("state at the stop written to " +

@@ -710,9 +710,10 @@ TEST(SweepCommand, SecondSweepInTheSameDirectoryIsRefused) {
 }
 
 // Through the command: a sweep whose one case failed in an earlier invocation (summary.json says
-// the run stopped on an error) and whose other is done. Nothing pours; the exit status is 3 (a
-// case failed), and both tables list the failed case (before, only sweep.json did). The cases are
-// written by hand from the plan, as in ReplicasBeyondThePlanFoundDoneAreCounted.
+// the run stopped on an error) and whose other is done. Nothing pours; the exit status is 1 (a
+// case failed: a run that failed, DESIGN.md), and both tables list the failed case (before, only
+// sweep.json did). The cases are written by hand from the plan, as in
+// ReplicasBeyondThePlanFoundDoneAreCounted.
 TEST(SweepCommand, FailedCasesAreInBothTables) {
     const fs::path out = fresh_directory("failed_tables") / "sweep";
     SweepSettings settings;
@@ -733,7 +734,7 @@ TEST(SweepCommand, FailedCasesAreInBothTables) {
     write_text(out / "ar1.0" / "analysis.json", R"({"packing": {"packing_density": 0.61}})");
 
     const auto r = sweep(out, "--no-report");
-    EXPECT_EQ(r.status, 3) << r.out << r.err;
+    EXPECT_EQ(r.status, 1) << r.out << r.err;
     EXPECT_NE(r.out.find("1 done, 0 to run, 1 failed before"), std::string::npos) << r.out;
     const auto table = cylpack::io::parse_csv(read_text(out / "sweep.csv"));
     ASSERT_EQ(table.rows.size(), 2u) << read_text(out / "sweep.csv");

@@ -550,7 +550,7 @@ int run_pour(const PourOptions& options) {
             summary.pair_contacts = simulation.progress().pair_contacts;
             summary.wall_contacts = simulation.progress().wall_contacts;
             log.line(std::string("cylpack pour: run stopped: ") + e.what());
-            status = 3;
+            status = exit_run_failed;
             const std::filesystem::path at_error = directory / "checkpoint_at_error.bin";
             write_checkpoint(simulation, at_error);
             // checkpoint.bin is there only once a periodic checkpoint has been written.
@@ -618,8 +618,12 @@ int run_pour(const PourOptions& options) {
         std::ofstream(directory / "log.txt", std::ios::app) << message << "\n";
         return exit_run_failed;
     } catch (const std::exception& e) {
-        std::cerr << "cylpack pour: " << e.what() << "\n";
-        return 1;
+        // A file of the run that cannot be written (a checkpoint on a full disk, say): the log
+        // of the run says so too, as for an out-of-memory stop above.
+        const std::string message = std::string("cylpack pour: ") + e.what();
+        std::cerr << message << "\n";
+        std::ofstream(directory / "log.txt", std::ios::app) << message << "\n";
+        return exit_run_failed;
     }
 }
 

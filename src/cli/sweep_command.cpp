@@ -78,8 +78,8 @@ Sweep file (all optional):
   [set]
   particles.count = 2000      # any config key, as --set takes it
 Command-line options override the file; --set adds to its [set].
-Exit status: 0 all cases done, 1 the tables could not be written, 2 a bad sweep file, option or
-sweep directory, 3 a case failed, 130 interrupted.
+Exit status: 0 all cases done, 1 a case failed, the sweep was interrupted or the tables could not
+be written (the output says which), 2 a bad sweep file, option or sweep directory.
 )";
 
 struct SweepOptions {
@@ -685,7 +685,7 @@ int run_sweep(const SweepOptions& options) {
     if (!completed) {
         std::cout << "sweep: interrupted " << runner.counts()
                   << "; run the same command again to resume" << std::endl;
-        return 130;
+        return exit_run_failed;
     }
 
     // Aggregation over the done cases; the failed ones are listed with their failure.
@@ -733,7 +733,7 @@ int run_sweep(const SweepOptions& options) {
                           << std::endl;
         }
     }
-    return runner.count(CaseState::failed) > 0 ? 3 : 0;
+    return runner.count(CaseState::failed) > 0 ? exit_run_failed : 0;
 }
 
 }  // namespace
