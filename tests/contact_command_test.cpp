@@ -1,5 +1,6 @@
 // End-to-end tests of `cylpack contact` through the built binary: the CSV contract and its errors.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -371,6 +372,56 @@ TEST_F(ContactCommand, UsageErrorsExitWithTwo) {
     EXPECT_EQ(cylpack("contact --output -").status, 2);
     EXPECT_EQ(cylpack("pour --threads many").status, 2);
     EXPECT_EQ(cylpack("contact --help").status, 0);
+}
+
+// The command reads its input row by row. Its output must stay what it was when it held the
+// whole file: tests/regression/contact_pairs_result*.csv are the results of the 400 pairs of
+// contact_pairs.csv (every scenario, quoted ids) from the binary of bcba05d, which parsed the
+// whole file first; both read through a file and through standard input.
+TEST_F(ContactCommand, StreamedOutputIsByteIdenticalToTheWholeFileOne) {
+    const fs::path data = fs::path(CYLPACK_SOURCE_DIR) / "tests" / "regression";
+    const std::string input = (data / "contact_pairs.csv").string();
+    for (const bool smoothed : {false, true}) {
+        const std::string expected = read_text(
+            data / (smoothed ? "contact_pairs_result_smoothed.csv" : "contact_pairs_result.csv"));
+        ASSERT_FALSE(expected.empty());
+        const std::string option = smoothed ? " --flat-smoothing 1" : "";
+        const CommandResult run = cylpack("contact --input '" + input + "' --output '" +
+                                          path("out.csv").string() + "'" + option);
+        ASSERT_EQ(run.status, 0) << run.err;
+        EXPECT_EQ(read_text(path("out.csv")), expected) << smoothed;
+        const CommandResult piped =
+            cylpack("contact --input - --output -" + option + " < '" + input + "'");
+        ASSERT_EQ(piped.status, 0) << piped.err;
+        EXPECT_EQ(piped.out, expected) << smoothed;
+    }
+}
+
+// Streaming: the memory of the command does not grow with its input. 300,000 rows (20 MB of text;
+// held whole, as the binary of bcba05d did, they took a peak of 410 MB) pass through a pipe, and
+// the child's peak resident memory (getrusage) stays below the size of the text itself.
+TEST_F(ContactCommand, MemoryDoesNotGrowWithTheInput) {
+    const std::size_t rows = 300000;
+    {
+        std::ofstream in(path("big.csv"), std::ios::binary);
+        in << input_header << '\n';
+        for (std::size_t k = 0; k < rows; ++k)
+            in << "pair_" << k << (k % 2 ? stacked_row.substr(5) : separated_row.substr(3)) << '\n';
+    }
+    const auto input_bytes = fs::file_size(path("big.csv"));
+    const CommandResult run = cylpack("contact --input - --output '" + path("out.csv").string() +
+                                      "' < '" + path("big.csv").string() + "'");
+    ASSERT_EQ(run.status, 0) << run.err;
+    rusage usage{};
+    ASSERT_EQ(getrusage(RUSAGE_CHILDREN, &usage), 0);
+    const double peak_bytes = 1024.0 * static_cast<double>(usage.ru_maxrss);  // ru_maxrss: KiB
+    EXPECT_LT(peak_bytes, static_cast<double>(input_bytes))
+        << "peak " << peak_bytes << " bytes for " << input_bytes << " bytes of input";
+    // Every row answered, in order.
+    const auto lines = lines_of(read_text(path("out.csv")));
+    ASSERT_EQ(lines.size(), rows + 1);
+    EXPECT_EQ(lines[1], "pair_0,0,0,0,0,0,0,0,0,none");
+    EXPECT_EQ(lines[2].substr(0, 9), "pair_1,1,");
 }
 
 }  // namespace

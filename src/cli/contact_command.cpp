@@ -77,7 +77,9 @@ many fields, a malformed or non-finite number, R or L not positive, a quaternion
 length, an empty file) is reported on standard error with the file, line and column, and the
 command exits with status 2 without creating or changing the output file. The output is written
 to a temporary file beside it and renamed into place, so it is either complete or untouched. An
-output that is the input file (by any path or link) is refused the same way.
+output that is the input file (by any path or link) is refused the same way. The file is read,
+checked and answered row by row, in the memory of one row whatever its length; so with --output -
+the rows before a bad one have been written when it is found.
 )";
 
 struct Pair {
@@ -228,35 +230,6 @@ std::string result_record(const Pair& pair, const ContactGeometry& contact, bool
     return out.str();
 }
 
-// Writes `content` to `path` through a temporary file beside it, so that the output is either
-// complete or absent (or, if it existed, unchanged).
-bool write_atomically(const std::string& path, const std::string& content, std::string& problem) {
-    const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (!out) {
-            problem = std::strerror(errno);
-            return false;
-        }
-        out << content;
-        out.flush();
-        if (!out) {
-            problem = "write failed";
-            out.close();
-            std::remove(temporary.c_str());
-            return false;
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(temporary, path, ec);
-    if (ec) {
-        problem = ec.message();
-        std::remove(temporary.c_str());
-        return false;
-    }
-    return true;
-}
-
 int run_contact(const std::string& input, const std::string& output, double flat_smoothing) {
     const std::string source = input == "-" ? "<stdin>" : input;
     // The output renamed over the input would replace the pairs by their results. The same file
@@ -269,61 +242,109 @@ int run_contact(const std::string& input, const std::string& output, double flat
             return 2;
         }
     }
-    io::CsvTable table;
+    std::ifstream file;
+    if (input != "-") {
+        std::error_code error;
+        if (std::filesystem::is_directory(input, error)) {
+            std::cerr << "cylpack contact: cannot read '" << input << "': it is a directory\n";
+            return 2;
+        }
+        file.open(input, std::ios::binary);
+        if (!file) {
+            std::cerr << "cylpack contact: cannot open '" << input << "': " << std::strerror(errno)
+                      << '\n';
+            return 2;
+        }
+    }
+    std::istream& in = input == "-" ? std::cin : file;
+
+    // The pairs are read, checked and answered one row at a time, so that a file of any length
+    // takes the memory of one row. The results go to a temporary file beside the output, renamed
+    // into place once every row has been read without a problem (else removed), so that the
+    // output is either complete or untouched; standard output gets each row as it is answered.
+    const std::string temporary = output + ".tmp." + std::to_string(::getpid());
+    std::ofstream out_file;
+    const auto discard = [&] {
+        if (out_file.is_open()) {
+            out_file.close();
+            std::remove(temporary.c_str());
+        }
+    };
+    Diagnostics diagnostics(source);
     try {
-        if (input == "-") {
-            table = io::parse_csv(std::string(std::istreambuf_iterator<char>(std::cin), {}));
-        } else {
-            table = io::read_csv_file(input);
+        io::CsvReader reader(in);
+        std::array<std::size_t, input_columns.size()> position{};
+        if (!locate_columns(reader.header(), diagnostics, position)) {
+            diagnostics.print(std::cerr);
+            return 2;
+        }
+        if (output != "-") {
+            out_file.open(temporary, std::ios::binary | std::ios::trunc);
+            if (!out_file) {
+                std::cerr << "cylpack contact: cannot write output file '" << output
+                          << "': " << std::strerror(errno) << '\n';
+                return 2;
+            }
+        }
+        std::ostream& out = output == "-" ? std::cout : out_file;
+        const bool model = flat_smoothing > 0.0;
+        out << output_header << (model ? ",force_factor\n" : "\n");
+        io::CsvRecord row;
+        Pair pair;
+        while (reader.next(row)) {
+            // After a bad row the rest is only checked, so that every problem is reported.
+            if (!read_pair(row, position, diagnostics, pair) || diagnostics.any()) continue;
+            out << result_record(
+                pair,
+                model ? smoothed_collide(pair.cylinder_i, pair.pose_i, pair.cylinder_j, pair.pose_j,
+                                         flat_smoothing)
+                      : collide(pair.cylinder_i, pair.pose_i, pair.cylinder_j, pair.pose_j),
+                model);
         }
     } catch (const io::CsvError& e) {
+        discard();
+        diagnostics.print(std::cerr);
         std::cerr << "cylpack contact: " << source
                   << (e.line() > 0 ? ":" + std::to_string(e.line()) : "") << ": " << e.what()
                   << '\n';
         return 2;
     } catch (const std::exception& e) {
+        discard();
         std::cerr << "cylpack contact: " << e.what() << '\n';
         return 2;
     }
-
-    Diagnostics diagnostics(source);
-    std::array<std::size_t, input_columns.size()> position{};
-    if (!locate_columns(table.header, diagnostics, position)) {
-        diagnostics.print(std::cerr);
-        return 2;
-    }
-    std::vector<Pair> pairs(table.rows.size());
-    for (std::size_t r = 0; r < table.rows.size(); ++r) {
-        read_pair(table.rows[r], position, diagnostics, pairs[r]);
-    }
     if (diagnostics.any()) {
+        discard();
         diagnostics.print(std::cerr);
         return 2;
     }
-
-    const bool model = flat_smoothing > 0.0;
-    std::string content = std::string(output_header) + (model ? ",force_factor\n" : "\n");
-    for (const Pair& pair : pairs) {
-        content += result_record(
-            pair,
-            model ? smoothed_collide(pair.cylinder_i, pair.pose_i, pair.cylinder_j, pair.pose_j,
-                                     flat_smoothing)
-                  : collide(pair.cylinder_i, pair.pose_i, pair.cylinder_j, pair.pose_j),
-            model);
+    if (input != "-" && file.bad()) {
+        discard();
+        std::cerr << "cylpack contact: cannot read '" << input << "'\n";
+        return 2;
     }
 
     if (output == "-") {
-        std::cout << content << std::flush;
+        std::cout << std::flush;
         if (!std::cout) {
             std::cerr << "cylpack contact: cannot write to standard output\n";
             return 2;
         }
         return 0;
     }
-    std::string problem;
-    if (!write_atomically(output, content, problem)) {
-        std::cerr << "cylpack contact: cannot write output file '" << output << "': " << problem
-                  << '\n';
+    out_file.flush();
+    if (!out_file) {
+        discard();
+        std::cerr << "cylpack contact: cannot write output file '" << output << "': write failed\n";
+        return 2;
+    }
+    out_file.close();
+    std::error_code ec;
+    std::filesystem::rename(temporary, output, ec);
+    if (ec) {
+        std::remove(temporary.c_str());
+        std::cerr << "cylpack contact: cannot write output file '" << output
+                  << "': " << ec.message() << '\n';
         return 2;
     }
     return 0;

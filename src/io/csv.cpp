@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <istream>
+#include <memory>
 #include <sstream>
 #include <string_view>
 
@@ -22,94 +24,168 @@ bool is_record_end(char c) {
 
 }  // namespace
 
-CsvTable parse_csv(std::string_view text) {
-    // Spreadsheet programs often start UTF-8 files with a byte-order mark; it is not data.
-    constexpr std::string_view bom = "\xEF\xBB\xBF";
-    if (text.starts_with(bom)) text.remove_prefix(bom.size());
+namespace {
 
-    std::vector<CsvRecord> records;
-    std::size_t line = 1;
-    std::size_t i = 0;
-    const std::size_t n = text.size();
-    while (i < n) {
-        CsvRecord record;
+// The text of a CSV file one character at a time: peek() is the next one (-1 at the end),
+// advance() moves past it.
+class TextSource {
+  public:
+    explicit TextSource(std::string_view text) : text_(text) {
+        // Spreadsheet programs often start UTF-8 files with a byte-order mark; it is not data.
+        constexpr std::string_view bom = "\xEF\xBB\xBF";
+        if (text_.starts_with(bom)) text_.remove_prefix(bom.size());
+    }
+    int peek() const { return i_ < text_.size() ? static_cast<unsigned char>(text_[i_]) : -1; }
+    void advance() { ++i_; }
+
+  private:
+    std::string_view text_;
+    std::size_t i_ = 0;
+};
+
+class StreamSource {
+  public:
+    explicit StreamSource(std::istream& in) : buffer_(in.rdbuf()) {
+        constexpr std::string_view bom = "\xEF\xBB\xBF";
+        while (pending_.size() < bom.size() && buffer_ != nullptr) {
+            const int c = buffer_->sbumpc();
+            if (c == std::char_traits<char>::eof()) break;
+            pending_.push_back(static_cast<char>(c));
+            if (!bom.starts_with(pending_)) break;
+        }
+        if (pending_ == bom) pending_.clear();
+    }
+    int peek() const {
+        if (next_ < pending_.size()) return static_cast<unsigned char>(pending_[next_]);
+        if (buffer_ == nullptr) return -1;
+        const int c = buffer_->sgetc();
+        return c == std::char_traits<char>::eof() ? -1 : c;
+    }
+    void advance() {
+        if (next_ < pending_.size())
+            ++next_;
+        else if (buffer_ != nullptr)
+            buffer_->sbumpc();
+    }
+
+  private:
+    std::streambuf* buffer_;
+    std::string pending_;  // what the byte-order-mark check read that was not one
+    std::size_t next_ = 0;
+};
+
+// The next record of source into record (not blank: blank lines are skipped); false at the end.
+// line is the 1-based line the source is at, kept between calls.
+template <class Source>
+bool read_record(Source& in, std::size_t& line, CsvRecord& record) {
+    while (in.peek() >= 0) {
         record.line = line;
+        record.fields.clear();
         bool any_quoted = false;
         while (true) {
             std::string field;
             const std::size_t field_number = record.fields.size() + 1;
-            if (i < n && text[i] == '"') {
+            if (in.peek() == '"') {
                 any_quoted = true;
                 const std::size_t opened_on = line;
-                ++i;
+                in.advance();
                 while (true) {
-                    if (i >= n) {
+                    const int c = in.peek();
+                    if (c < 0) {
                         throw CsvError(opened_on, "field " + std::to_string(field_number) +
                                                       ": quoted field is never closed");
                     }
-                    const char c = text[i];
+                    in.advance();
                     if (c == '"') {
-                        if (i + 1 < n && text[i + 1] == '"') {
+                        if (in.peek() == '"') {
                             field += '"';
-                            i += 2;
+                            in.advance();
                             continue;
                         }
-                        ++i;
                         break;
                     }
+                    field += static_cast<char>(c);
                     // A line break inside quotes is data, but later lines still count.
-                    if (c == '\n' || (c == '\r' && (i + 1 >= n || text[i + 1] != '\n'))) ++line;
-                    field += c;
-                    ++i;
+                    if (c == '\n' || (c == '\r' && in.peek() != '\n')) ++line;
                 }
-                if (i < n && text[i] != ',' && !is_record_end(text[i])) {
+                const int after = in.peek();
+                if (after >= 0 && after != ',' && !is_record_end(static_cast<char>(after))) {
                     throw CsvError(line, "field " + std::to_string(field_number) +
                                              ": unexpected text after the closing quote");
                 }
             } else {
-                while (i < n && text[i] != ',' && !is_record_end(text[i])) {
-                    if (text[i] == '"') {
+                for (int c = in.peek(); c >= 0 && c != ',' && !is_record_end(static_cast<char>(c));
+                     c = in.peek()) {
+                    if (c == '"') {
                         throw CsvError(line, "field " + std::to_string(field_number) +
                                                  ": quote inside an unquoted field (enclose "
                                                  "the field in quotes and double the quote)");
                     }
-                    field += text[i];
-                    ++i;
+                    field += static_cast<char>(c);
+                    in.advance();
                 }
             }
             record.fields.push_back(std::move(field));
-            if (i < n && text[i] == ',') {
-                ++i;
+            if (in.peek() == ',') {
+                in.advance();
                 continue;
             }
             // End of record: CRLF, LF, a lone CR, or the end of the text.
-            if (i < n) {
-                if (text[i] == '\r' && i + 1 < n && text[i + 1] == '\n') ++i;
-                ++i;
+            if (const int c = in.peek(); c >= 0) {
+                in.advance();
+                if (c == '\r' && in.peek() == '\n') in.advance();
                 ++line;
             }
             break;
         }
         if (!any_quoted && record.fields.size() == 1 && is_blank(record.fields.front())) continue;
-        records.push_back(std::move(record));
+        return true;
     }
+    return false;
+}
+
+void check_field_count(const CsvRecord& record, std::size_t expected) {
+    const std::size_t found = record.fields.size();
+    if (found != expected) {
+        throw CsvError(record.line, (found < expected ? "too few fields: " : "too many fields: ") +
+                                        std::to_string(found) + " where the header has " +
+                                        std::to_string(expected));
+    }
+}
+
+}  // namespace
+
+CsvTable parse_csv(std::string_view text) {
+    TextSource in(text);
+    std::size_t line = 1;
+    std::vector<CsvRecord> records;
+    CsvRecord record;
+    while (read_record(in, line, record)) records.push_back(std::move(record));
 
     if (records.empty()) throw CsvError(0, "empty file: no header row");
     CsvTable table;
     table.header = std::move(records.front());
     const std::size_t expected = table.header.fields.size();
-    for (std::size_t k = 1; k < records.size(); ++k) {
-        const std::size_t found = records[k].fields.size();
-        if (found != expected) {
-            throw CsvError(records[k].line,
-                           (found < expected ? "too few fields: " : "too many fields: ") +
-                               std::to_string(found) + " where the header has " +
-                               std::to_string(expected));
-        }
-    }
+    for (std::size_t k = 1; k < records.size(); ++k) check_field_count(records[k], expected);
     table.rows.assign(std::make_move_iterator(records.begin() + 1),
                       std::make_move_iterator(records.end()));
     return table;
+}
+
+struct CsvReader::Source : StreamSource {
+    using StreamSource::StreamSource;
+};
+
+CsvReader::CsvReader(std::istream& in) : source_(std::make_unique<Source>(in)) {
+    if (!read_record(*source_, line_, header_)) throw CsvError(0, "empty file: no header row");
+}
+
+CsvReader::~CsvReader() = default;
+
+bool CsvReader::next(CsvRecord& row) {
+    if (!read_record(*source_, line_, row)) return false;
+    check_field_count(row, header_.fields.size());
+    return true;
 }
 
 CsvTable read_csv_file(const std::filesystem::path& path) {

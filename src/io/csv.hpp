@@ -3,6 +3,8 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <istream>
+#include <memory>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -40,6 +42,26 @@ struct CsvTable {
 // many fields as it. Throws CsvError naming the line for an empty text, an unterminated quote, a
 // stray quote, text after a closing quote, or a record with the wrong number of fields.
 CsvTable parse_csv(std::string_view text);
+
+// Reads CSV text from a stream one record at a time, holding only that record: the format of
+// parse_csv and its errors, found as the reading reaches them. The constructor reads the header
+// (CsvError for a text with none); next() reads the next record into row and returns false at
+// the end, throwing CsvError for a malformed one or one whose field count is not the header's.
+class CsvReader {
+  public:
+    explicit CsvReader(std::istream& in);
+    ~CsvReader();
+    CsvReader(const CsvReader&) = delete;
+    CsvReader& operator=(const CsvReader&) = delete;
+    const CsvRecord& header() const { return header_; }
+    bool next(CsvRecord& row);
+
+  private:
+    struct Source;
+    std::unique_ptr<Source> source_;
+    std::size_t line_ = 1;
+    CsvRecord header_;
+};
 
 // Reads and parses a whole file; throws std::runtime_error (not CsvError) when it cannot be read.
 CsvTable read_csv_file(const std::filesystem::path& path);
