@@ -437,8 +437,10 @@ int run_pour(const PourOptions& options) {
             try {
                 simulation.insert_particles(config);
             } catch (const SetupError& e) {
+                // The config asks for more particles than random insertion can place in its
+                // box: an input error, as a time step that the config cannot have.
                 log.line(std::string("cylpack pour: ") + e.what());
-                return 1;
+                return exit_input_error;
             }
         }
         log.line(
