@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "engine/settle_estimate.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
@@ -164,19 +166,56 @@ std::string utc_timestamp() {
     return buffer;
 }
 
-std::string progress_line(const Simulation& s, double wall_seconds, std::int64_t steps_done) {
+// The windowed kinetic energy of the last steps, for the estimate of when the run settles.
+class SettleHistory {
+  public:
+    explicit SettleHistory(const SimulationSettings& settings)
+        : criterion_{settings.kinetic_energy_threshold, settings.hold_time},
+          fit_span_(3.0 * settings.hold_time) {}
+    void add(const Simulation& s) {
+        samples_.push_back({s.time(), s.windowed_relative_kinetic_energy()});
+        // Kept: the fit's span, and a spell below the threshold as long as the hold (a longer
+        // one has settled the run).
+        while (samples_.front().time < s.time() - fit_span_ - criterion_.hold_time)
+            samples_.pop_front();
+    }
+    SettleEstimate estimate() const {
+        const std::vector<EnergySample> samples(samples_.begin(), samples_.end());
+        return estimate_settle_time(samples, criterion_, fit_span_);
+    }
+
+  private:
+    SettleCriterion criterion_;
+    double fit_span_;
+    std::deque<EnergySample> samples_;
+};
+
+std::string progress_line(const Simulation& s, double wall_seconds, std::int64_t steps_done,
+                          const SettleEstimate& settle) {
     const Progress p = s.progress();
     const double steps_per_second =
         wall_seconds > 0.0 ? static_cast<double>(steps_done) / wall_seconds : 0.0;
-    const double remaining_steps =
-        std::max(0.0, (s.settings().max_time - p.time) / s.settings().time_step);
-    const double eta = steps_per_second > 0.0 ? remaining_steps / steps_per_second : 0.0;
+    const double step = s.settings().time_step;
+    // Wall seconds to simulated time t at the rate so far.
+    const auto wall_to = [&](double t) {
+        return steps_per_second > 0.0 ? std::max(0.0, (t - p.time) / step) / steps_per_second : 0.0;
+    };
+    const double max_time = s.settings().max_time;
+    std::string settle_text;
+    if (!settle.known)
+        settle_text = "settle: no estimate yet (kinetic energy not decaying)";
+    else if (settle.settle_time > max_time)
+        settle_text = format("settle after max_time (estimate: t = %.3g s)", settle.settle_time);
+    else
+        settle_text = format("settle in ~%.0f s (estimate: t = %.3g s)",
+                             wall_to(settle.settle_time), settle.settle_time);
     // wall: this session's elapsed seconds, so that a log gives simulated against wall time.
     return format(
         "t = %.4f s  step %lld  wall %.1f s  %.0f steps/s  KE/(N m g d_p) = %.3e  "
-        "contacts %zu + %zu wall  max overlap %.3e m  ETA (to max_time) %.0f s",
+        "contacts %zu + %zu wall  max overlap %.3e m  %s; max_time in %.0f s (bound)",
         p.time, static_cast<long long>(p.step), wall_seconds, steps_per_second,
-        p.relative_kinetic_energy, p.pair_contacts, p.wall_contacts, p.max_overlap, eta);
+        p.relative_kinetic_energy, p.pair_contacts, p.wall_contacts, p.max_overlap,
+        settle_text.c_str(), wall_to(max_time));
 }
 
 io::ParticleFrameView frame_view(const Simulation& s) {
@@ -443,12 +482,12 @@ int run_pour(const PourOptions& options) {
                 return exit_input_error;
             }
         }
-        log.line(
-            format("%s %zu particles; %d threads; until settled (%s), run.max_time = %.6g s "
-                   "or run.max_steps = %lld",
-                   resumed ? "restored" : "inserted", simulation.size(), simulation.thread_count(),
-                   simulation.settling_criterion().c_str(), config.run.max_time,
-                   static_cast<long long>(config.run.max_steps)));
+        log.line(format(
+            "%s %zu particles; %d thread%s; until settled (%s), run.max_time = %.6g s "
+            "or run.max_steps = %lld",
+            resumed ? "restored" : "inserted", simulation.size(), simulation.thread_count(),
+            simulation.thread_count() == 1 ? "" : "s", simulation.settling_criterion().c_str(),
+            config.run.max_time, static_cast<long long>(config.run.max_steps)));
 
         // VTK frames every output.frame_interval of simulated time, in whole steps. The config's
         // validation admits only the encodings that parse_vtk_encoding knows.
@@ -515,6 +554,7 @@ int run_pour(const PourOptions& options) {
                 io::Checkpoint{config_text, description.earlier_wall_time + session, s.state()});
         };
         auto last_refresh = start;
+        SettleHistory settle_history(simulation.settings());
         const double percent = 0.01 * config.run.max_time;
         double next_percent = percent * (std::floor(simulation.time() / percent) + 1.0);
         const auto after_step = [&](const Simulation& s) {
@@ -524,16 +564,20 @@ int run_pour(const PourOptions& options) {
             const auto now = std::chrono::steady_clock::now();
             const double wall = std::chrono::duration<double>(now - start).count();
             const std::int64_t steps_this_session = s.step_count() - description.resumed_at_step;
+            settle_history.add(s);
             if (log.terminal() && now - last_refresh > std::chrono::milliseconds(500)) {
                 last_refresh = now;
-                log.transient(progress_line(s, wall, steps_this_session));
+                log.transient(
+                    progress_line(s, wall, steps_this_session, settle_history.estimate()));
             }
             if (s.time() >= next_percent) {
                 next_percent += percent;
+                const std::string line =
+                    progress_line(s, wall, steps_this_session, settle_history.estimate());
                 if (log.terminal())
-                    log.file_only(progress_line(s, wall, steps_this_session));
+                    log.file_only(line);
                 else
-                    log.line(progress_line(s, wall, steps_this_session));
+                    log.line(line);
             }
         };
 
