@@ -327,19 +327,32 @@ def render(run, out, widths, weight, povray=None, log=print):
         elif povray:
             w, h = image_size(frame[0][1] - frame[0][0], frame[1][1] - frame[1][0])
             png = name + ".png"
+            # POV-Ray writes the picture as it renders: into a temporary name in the same folder,
+            # renamed once it is whole (with its colour bar), so that an interrupted or failed
+            # render leaves no partial PNG under the final name. It keeps a name ending in .png.
+            rendering = name + ".tmp.png"
             start = time.monotonic()
             # Relative names and the report folder as working directory: POV-Ray's default file
             # I/O security allows writing there.
-            result = subprocess.run([povray, "+I" + pov, "+O" + png, "+W%d" % w, "+H%d" % h,
-                                     "+FN", "+A0.3", "-D", "-V", "-GR", "-GS"],
-                                    cwd=out, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                    text=True)
-            picture["seconds"] = time.monotonic() - start
-            made = os.path.join(out, png)
-            if result.returncode == 0 and os.path.exists(made) and os.path.getsize(made) > 0:
+            try:
+                result = subprocess.run([povray, "+I" + pov, "+O" + rendering, "+W%d" % w,
+                                         "+H%d" % h, "+FN", "+A0.3", "-D", "-V", "-GR", "-GS"],
+                                        cwd=out, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                        text=True)
+                picture["seconds"] = time.monotonic() - start
+                made = os.path.join(out, rendering)
+                rendered = (result.returncode == 0 and os.path.exists(made)
+                            and os.path.getsize(made) > 0)
+                if rendered:
+                    barred = bool(legend) and add_colour_bar(made, legend)
+                    os.replace(made, os.path.join(out, png))
+            finally:
+                if os.path.exists(os.path.join(out, rendering)):
+                    os.remove(os.path.join(out, rendering))
+            if rendered:
                 picture["png"] = png
                 log("rendered %s (%d x %d) in %.1f s" % (png, w, h, picture["seconds"]))
-                if legend and add_colour_bar(made, legend):
+                if barred:
                     log("added the colour bar to %s" % png)
             else:
                 tail = (result.stderr or result.stdout).strip().splitlines()[-5:]
