@@ -509,12 +509,13 @@ TEST(SweepCommand, TinySweepRunsResumesAndReports) {
         const std::string log = read_text(out / name / "sweep_child.log");
         const std::size_t inserted = log.find("inserted ");
         ASSERT_NE(inserted, std::string::npos) << log;
-        const std::size_t threads_at = log.find(" threads;", inserted);
+        // "1 thread", "2 threads".
+        const std::size_t threads_at = log.find(" thread", inserted);
         ASSERT_NE(threads_at, std::string::npos) << log;
         const std::size_t number_at = log.rfind(' ', threads_at - 1) + 1;
         const std::string threads = log.substr(number_at, threads_at - number_at);
-        EXPECT_NE(log.find(" s, " + threads + " threads\n"), std::string::npos) << threads << "\n"
-                                                                                << log;
+        const std::string word = threads == "1" ? " thread\n" : " threads\n";
+        EXPECT_NE(log.find(" s, " + threads + word), std::string::npos) << threads << "\n" << log;
     }
     const auto table = cylpack::io::parse_csv(read_text(out / "sweep.csv"));
     ASSERT_EQ(table.rows.size(), 2u);

@@ -528,7 +528,8 @@ std::string analysis_summary(const RunAnalysis& a) {
     add("<f>, >2<f>, <0.2<f> (slab)",
         f("%.4g N, %.3f, %.3f", a.forces_slab.mean_force, a.forces_slab.fraction_above_two_mean,
           a.forces_slab.fraction_below_fifth_mean));
-    add("analysis time", f("%.3f s, %d threads", a.analysis_seconds, a.threads));
+    add("analysis time",
+        f("%.3f s, %d thread%s", a.analysis_seconds, a.threads, a.threads == 1 ? "" : "s"));
     return out;
 }
 

@@ -171,8 +171,12 @@ class SettleHistory {
   public:
     explicit SettleHistory(const SimulationSettings& settings)
         : criterion_{settings.kinetic_energy_threshold, settings.hold_time},
-          fit_span_(3.0 * settings.hold_time) {}
+          fit_span_(3.0 * settings.hold_time),
+          window_steps_(std::llround(settings.settling_window_fraction * settings.hold_time /
+                                     settings.time_step)) {}
     void add(const Simulation& s) {
+        // The windowed energy means nothing (0) until the window has filled.
+        if (s.step_count() < window_steps_) return;
         samples_.push_back({s.time(), s.windowed_relative_kinetic_energy()});
         // Kept: the fit's span, and a spell below the threshold as long as the hold (a longer
         // one has settled the run).
@@ -187,6 +191,7 @@ class SettleHistory {
   private:
     SettleCriterion criterion_;
     double fit_span_;
+    std::int64_t window_steps_;
     std::deque<EnergySample> samples_;
 };
 
