@@ -14,6 +14,7 @@
 #include "contact/smoothed_contact.hpp"
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
+#include "io/simulation_config.hpp"
 #include "model/hertz_mindlin.hpp"
 
 using namespace cylpack;
@@ -160,7 +161,7 @@ int main(int argc, char** argv) {
     settings.max_time = 1e9;
     settings.kinetic_energy_threshold = 0.0;
     Simulation sim(settings);
-    sim.insert_particles(config);
+    sim.insert_particles(insertion_settings(config));
     sim.compute_forces();
     double k0, p0, e0;
     const double start = total_energy(sim, k0, p0, e0);

@@ -25,6 +25,7 @@
 #include "engine/neighbor_grid.hpp"
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
+#include "io/simulation_config.hpp"
 
 namespace cylpack {
 namespace {
@@ -64,7 +65,7 @@ const Replay& replay() {
         SimulationSettings settings = simulation_settings(config, choose_time_step(config));
         settings.max_time = 1e9;
         Simulation s(settings);
-        s.insert_particles(config);
+        s.insert_particles(insertion_settings(config));
         for (std::size_t p = 0; p < s.size(); ++p)
             r.shapes.push_back({s.radii()[p], s.lengths()[p]});
         r.box = settings.box;

@@ -25,6 +25,7 @@
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
 #include "io/run_reader.hpp"
+#include "io/simulation_config.hpp"
 
 namespace cylpack {
 namespace {

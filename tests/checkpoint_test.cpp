@@ -18,6 +18,7 @@
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
 #include "io/run_output.hpp"
+#include "io/simulation_config.hpp"
 
 namespace cylpack {
 namespace {
@@ -101,11 +102,11 @@ TEST(Checkpoint, ResumedRunHasTheBitsOfTheUninterruptedOne) {
     const Config config = pour_config();
     constexpr int half = 600;
     Simulation straight(settings_of(config));
-    straight.insert_particles(config);
+    straight.insert_particles(insertion_settings(config));
     for (int k = 0; k < 2 * half; ++k) straight.step();
 
     Simulation first(settings_of(config));
-    first.insert_particles(config);
+    first.insert_particles(insertion_settings(config));
     for (int k = 0; k < half; ++k) first.step();
     ASSERT_GT(first.pair_contacts().size(), 0u);  // history to carry across the checkpoint
     const std::string bytes = io::serialize_checkpoint({to_toml(config), 12.5, first.state()});
@@ -126,7 +127,7 @@ TEST(Checkpoint, ResumedRunHasTheBitsOfTheUninterruptedOne) {
 TEST(Checkpoint, RestoreRefusesAnotherTimeStep) {
     const Config config = pour_config();
     Simulation first(settings_of(config));
-    first.insert_particles(config);
+    first.insert_particles(insertion_settings(config));
     first.step();
     SimulationSettings other = settings_of(config);
     other.time_step *= 0.5;
@@ -147,7 +148,7 @@ class CorruptCheckpoint : public ::testing::Test {
     void SetUp() override {
         const Config config = pour_config();
         Simulation simulation(settings_of(config));
-        simulation.insert_particles(config);
+        simulation.insert_particles(insertion_settings(config));
         for (int k = 0; k < 5; ++k) simulation.step();
         bytes_ = io::serialize_checkpoint({to_toml(config), 0.0, simulation.state()});
         path_ = std::filesystem::temp_directory_path() /
@@ -388,7 +389,7 @@ TEST_F(PourResume, ResumedSummaryCountsEverySessionsWallTime) {
 TEST(Checkpoint, VersionOneFileIsReadWithUnknownWallTime) {
     const Config config = pour_config();
     Simulation simulation(settings_of(config));
-    simulation.insert_particles(config);
+    simulation.insert_particles(insertion_settings(config));
     for (int k = 0; k < 50; ++k) simulation.step();
     const std::string text = to_toml(config);
     const std::string v2 = io::serialize_checkpoint({text, 3.0, simulation.state()});

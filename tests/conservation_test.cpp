@@ -16,6 +16,7 @@
 #include "contact/cylinder_cylinder.hpp"
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
+#include "io/simulation_config.hpp"
 #include "model/time_step.hpp"
 
 namespace cylpack {

@@ -8,6 +8,7 @@
 
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
+#include "io/simulation_config.hpp"
 #include "model/hertz_mindlin.hpp"
 #include "support/resting_depth.hpp"
 

@@ -14,6 +14,7 @@
 
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
+#include "io/simulation_config.hpp"
 #include "model/hertz_mindlin.hpp"
 
 namespace cylpack {
@@ -133,7 +134,7 @@ std::unique_ptr<Simulation> started(const Config& config) {
     SimulationSettings settings = simulation_settings(config, choose_time_step(config));
     settings.kinetic_energy_threshold = 0.0;
     auto s = std::make_unique<Simulation>(settings);
-    s->insert_particles(config);
+    s->insert_particles(insertion_settings(config));
     s->compute_forces();
     return s;
 }
@@ -217,7 +218,7 @@ double cluster_drift(double aspect_ratio, double step_fraction) {
     settings.gravity = {};
     settings.floor = false;
     Simulation s(settings);
-    s.insert_particles(config);
+    s.insert_particles(insertion_settings(config));
     s.compute_forces();
     const double start = total_energy(s);
     std::int64_t contact_steps = 0;
@@ -285,7 +286,7 @@ void expect_settles(double aspect_ratio, double local_damping) {
     config.run.max_time = 4.0;
     SimulationSettings settings = simulation_settings(config, choose_time_step(config));
     Simulation s(settings);
-    s.insert_particles(config);
+    s.insert_particles(insertion_settings(config));
     const RunSummary summary = s.run();
     EXPECT_EQ(summary.reason, StopReason::settled)
         << "L/D " << aspect_ratio << " local damping " << local_damping << ": t = " << s.time()

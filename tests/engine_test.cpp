@@ -14,6 +14,7 @@
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
 #include "io/run_output.hpp"
+#include "io/simulation_config.hpp"
 #include "model/time_step.hpp"
 #include "support/resting_depth.hpp"
 
@@ -366,7 +367,7 @@ SimulationSettings pour_settings(const Config& config, int threads, double time_
 
 Simulation make_pour(const Config& config, int threads, double time_step = 0.0) {
     Simulation simulation(pour_settings(config, threads, time_step));
-    simulation.insert_particles(config);
+    simulation.insert_particles(insertion_settings(config));
     return simulation;
 }
 
@@ -402,8 +403,8 @@ TEST(EngineDeterminism, SeparationCacheDoesNotChangeTheBits) {
     Simulation cached(settings);
     settings.separation_cache = false;
     Simulation plain(settings);
-    cached.insert_particles(config);
-    plain.insert_particles(config);
+    cached.insert_particles(insertion_settings(config));
+    plain.insert_particles(insertion_settings(config));
     for (int k = 0; k < 1500; ++k) {
         cached.step();
         plain.step();
@@ -435,9 +436,9 @@ TEST(EngineDeterminism, SkinDoesNotChangeTheBits) {
     Simulation wide(settings);
     settings.skin = 1e-4;
     Simulation narrow(settings);
-    chosen.insert_particles(config);
-    wide.insert_particles(config);
-    narrow.insert_particles(config);
+    chosen.insert_particles(insertion_settings(config));
+    wide.insert_particles(insertion_settings(config));
+    narrow.insert_particles(insertion_settings(config));
     for (int k = 0; k < 1500; ++k) {
         chosen.step();
         wide.step();
@@ -485,7 +486,7 @@ TEST(EngineSetup, ElongatedRodsAreInsertedBeyondTheirBoundingSpheresWithoutOverl
     const Cylinder shape = particle_shape(config.particles);
     config.box.height = 300 * volume(shape) / (0.25 * 0.06 * 0.06);
     Simulation simulation(simulation_settings(config, choose_time_step(config)));
-    simulation.insert_particles(config);
+    simulation.insert_particles(insertion_settings(config));
     ASSERT_EQ(simulation.size(), 300u);
     const PeriodicBox& box = simulation.settings().box;
     int overlapping = 0;

@@ -30,7 +30,7 @@ class ContactsCsv : public ::testing::Test {
     void TearDown() override { fs::remove_all(directory_); }
 
     // The records of a contacts.csv text, with particles 0..4.
-    std::vector<analysis::ContactRecord> read(const std::string& text) const {
+    std::vector<ContactRecord> read(const std::string& text) const {
         write_text(directory_ / "contacts.csv", text);
         return read_contacts_csv(directory_ / "contacts.csv", 5);
     }
@@ -63,7 +63,7 @@ constexpr const char* older_form =
     "2,wall,edge-plane,2e-6,0,0,-1,0.04,0.05,0,7,0,0.2,0\n"
     "1,4,band-edge,3e-6,1,0,0,0.06,0.07,0.08,0.5,0,0,0.3\n";
 
-void expect_the_three_rows(const std::vector<analysis::ContactRecord>& contacts) {
+void expect_the_three_rows(const std::vector<ContactRecord>& contacts) {
     ASSERT_EQ(contacts.size(), 3u);
     EXPECT_EQ(contacts[0].i, 0);
     EXPECT_EQ(contacts[0].j, 3);
@@ -72,7 +72,7 @@ void expect_the_three_rows(const std::vector<analysis::ContactRecord>& contacts)
     EXPECT_EQ(contacts[0].normal_force, 2.5);
     EXPECT_EQ(contacts[0].tangential_force.x, 0.1);
     EXPECT_EQ(contacts[1].i, 2);
-    EXPECT_EQ(contacts[1].j, analysis::wall_id);
+    EXPECT_EQ(contacts[1].j, wall_id);
     EXPECT_EQ(contacts[1].scenario, Scenario::edge_plane);
     EXPECT_EQ(contacts[1].normal.z, -1.0);
     EXPECT_EQ(contacts[1].point.x, 0.04);
@@ -109,7 +109,7 @@ TEST_F(ContactsCsv, EveryContractWallNameReads) {
         const auto contacts = read(std::string(current_header) +
                                    "2,-1,wall,face-plane,0,0,0,-1,0,0,0,1,0,0,0," + name + "\n");
         ASSERT_EQ(contacts.size(), 1u) << name;
-        EXPECT_EQ(contacts[0].j, analysis::wall_id) << name;
+        EXPECT_EQ(contacts[0].j, wall_id) << name;
     }
 }
 

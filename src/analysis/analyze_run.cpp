@@ -13,6 +13,7 @@
 #include "analysis/excluded_volume.hpp"
 #include "io/csv.hpp"
 #include "io/run_output.hpp"
+#include "model/gravity.hpp"
 
 namespace cylpack::analysis {
 namespace {

@@ -82,7 +82,8 @@ struct RunAnalysis {
     std::vector<StackStatistics> stacks;  // delta_cr = 0.05, 0.1, 0.15 R
     ForceStatistics forces_slab;          // inter-particle contacts with their point in the slab
     ForceStatistics forces_bed;           // all inter-particle contacts, with the z profile
-    double particle_weight = 0.0;         // m g of the config's particle, N (g = 9.81 m/s^2)
+    double particle_weight =
+        0.0;  // m g of the config's particle, N (g = standard_gravity, model/gravity.hpp)
 
     // Per particle (index = id), for pictures and for per-particle work outside cylpack:
     // the unit axis (world), CN (all contacts, slab or not), whether the centre is in the slab,
@@ -101,10 +102,6 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options =
 
 // The scalars and small arrays, with units in the key names and a "units" block.
 nlohmann::ordered_json analysis_json(const RunAnalysis& analysis);
-
-// Standard gravity, m/s^2, the engine's default (SimulationSettings::gravity); the config has
-// no gravity key, so the weight m g that forces are scaled by uses this.
-inline constexpr double standard_gravity = 9.81;
 
 // The aspect ratios of excluded_volume_curves.csv: 61 values log-spaced over 0.1..10.
 std::vector<double> excluded_volume_curve_aspect_ratios();

@@ -18,25 +18,15 @@
 
 #include "contact/contact_geometry.hpp"
 #include "geometry/vec.hpp"
+#include "io/contact_record.hpp"
 
 namespace cylpack::analysis {
 
-// The j of a contact with a wall, as contacts.csv writes it (its older form wrote `wall`).
-inline constexpr int wall_id = -1;
+// The j of a contact with a wall, as contacts.csv writes it (io/contact_record.hpp).
+inline constexpr int wall_id = static_cast<int>(io::wall_id);
 
-// One row of contacts.csv. normal is unit from i to j (into the wall for j = wall_id),
-// normal_force the magnitude of the normal force (N), tangential_force the tangential force on i
-// (N, world), point the contact point (world, m).
-struct ContactRecord {
-    int i = 0;
-    int j = 0;
-    Scenario scenario = Scenario::none;
-    double overlap = 0.0;
-    Vec3 normal;
-    Vec3 point;
-    double normal_force = 0.0;
-    Vec3 tangential_force;
-};
+// One row of contacts.csv (io/contact_record.hpp: the run reader makes them).
+using ContactRecord = io::ContactRecord;
 
 // A horizontal slab z_low <= z < z_high (m), the sampled region of section 4.2 (DESIGN.md: from
 // 2 d_p to H_max - 2 d_p). Half open, so that stacked slabs count each centre once.

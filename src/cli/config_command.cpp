@@ -11,6 +11,7 @@
 #include "cli/commands.hpp"
 #include "engine/simulation.hpp"
 #include "io/config.hpp"
+#include "io/simulation_config.hpp"
 
 namespace cylpack::cli {
 namespace {

@@ -26,6 +26,7 @@
 #include "io/config.hpp"
 #include "io/directory_lock.hpp"
 #include "io/run_output.hpp"
+#include "io/simulation_config.hpp"
 #include "io/source_revision.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -479,7 +480,7 @@ int run_pour(const PourOptions& options) {
         io::write_file_atomic(directory / "config.toml", to_toml(config));
         if (!resumed) {
             try {
-                simulation.insert_particles(config);
+                simulation.insert_particles(insertion_settings(config));
             } catch (const SetupError& e) {
                 // The config asks for more particles than random insertion can place in its
                 // box: an input error, as a time step that the config cannot have.

@@ -11,7 +11,7 @@
 
 #include "contact/cylinder_cylinder.hpp"
 #include "contact/smoothed_contact.hpp"
-#include "io/config.hpp"
+#include "model/gravity.hpp"
 #include "model/local_damping.hpp"
 
 namespace cylpack {
@@ -28,9 +28,6 @@ namespace {
 constexpr double default_skin_fraction = 0.3;
 constexpr double minimum_skin_fraction = 0.05;
 constexpr double skin_rebuild_steps = 20.0;
-
-// Standard gravity, m/s^2, for the impact-speed estimate and the settling scale.
-constexpr double standard_gravity = 9.81;
 
 std::string format(const char* pattern, auto... values) {
     char buffer[512];
@@ -56,18 +53,6 @@ Vec3 random_unit_vector(std::mt19937_64& rng) {
     return {s * std::cos(phi), s * std::sin(phi), z};
 }
 
-// The deepest impact the run should expect, beside the step it chose: with the soft Table 2
-// material a fall from the top of the box goes deep, and run.overlap_limit must allow it.
-std::string impact_overlap_note(const TimeStepEstimate& e, const Cylinder& shape,
-                                double overlap_limit) {
-    const double relative = e.wall_impact_overlap / smallest_dimension(shape);
-    return format(
-        "; an undamped Hertz impact on the floor at %.3g m/s overlaps %.3e m = %.2f of "
-        "the smallest particle dimension (run.overlap_limit = %.2f%s)",
-        e.impact_velocity, e.wall_impact_overlap, relative, overlap_limit,
-        relative > overlap_limit ? ": expect the run to stop; insert lower or raise it" : "");
-}
-
 }  // namespace
 
 const char* stop_reason_name(StopReason reason) {
@@ -80,70 +65,6 @@ const char* stop_reason_name(StopReason reason) {
             return "step limit";
     }
     return "time limit";
-}
-
-Material material_of(const Config& config) {
-    Material material;
-    material.youngs_modulus = config.material.youngs_modulus;
-    material.poisson_ratio = config.material.poisson_ratio;
-    material.density = config.particles.density;
-    material.sliding_friction = config.material.sliding_friction;
-    material.rolling_friction = config.material.rolling_friction;
-    material.normal_damping = config.material.normal_damping;
-    material.tangential_damping = config.material.tangential_damping;
-    return material;
-}
-
-TimeStepChoice choose_time_step(const Config& config) {
-    TimeStepChoice choice;
-    const Cylinder shape = particle_shape(config.particles);
-    // The fastest impact: a fall from the top of the box onto the floor, plus insertion speed.
-    const double impact_speed =
-        std::sqrt(2.0 * standard_gravity * config.box.height) + config.insertion.initial_speed;
-    choice.estimate = estimate_time_step(shape, material_of(config), impact_speed);
-    const TimeStepEstimate& e = choice.estimate;
-    if (config.run.time_step == 0.0) {
-        choice.time_step = e.recommended_time_step;
-        const bool rayleigh_binds =
-            rayleigh_fraction * e.rayleigh_time <= hertz_fraction * e.hertz_contact_time;
-        choice.reason = format(
-            "automatic: %.3e s = %.2g x %s (Rayleigh time %.3e s for feature %.3e m; Hertz contact "
-            "time %.3e s at impact speed %.3g m/s = sqrt(2 g box.height) + "
-            "insertion.initial_speed)",
-            choice.time_step, rayleigh_binds ? rayleigh_fraction : hertz_fraction,
-            rayleigh_binds ? "Rayleigh time" : "Hertz contact time", e.rayleigh_time,
-            e.feature_size, e.hertz_contact_time, e.impact_velocity);
-        choice.reason += impact_overlap_note(e, shape, config.run.overlap_limit);
-        return choice;
-    }
-    const TimeStepJudgement judgement = judge_time_step(config.run.time_step, e);
-    if (judgement.verdict == TimeStepVerdict::unstable) {
-        throw SetupError(std::string("run.time_step refused: ") + judgement.reason);
-    }
-    choice.time_step = config.run.time_step;
-    choice.warning = judgement.verdict == TimeStepVerdict::inaccurate;
-    choice.reason = std::string("run.time_step: ") + judgement.reason +
-                    impact_overlap_note(e, shape, config.run.overlap_limit);
-    return choice;
-}
-
-SimulationSettings simulation_settings(const Config& config, const TimeStepChoice& time_step) {
-    SimulationSettings settings;
-    settings.material = material_of(config);
-    settings.box.low = {0.0, 0.0, 0.0};
-    settings.box.high = {config.box.width_x, config.box.width_y, config.box.height};
-    settings.time_step = time_step.time_step;
-    settings.threads = static_cast<int>(config.run.threads);
-    settings.max_time = config.run.max_time;
-    settings.max_steps = config.run.max_steps;
-    settings.kinetic_energy_threshold = config.settling.kinetic_energy_threshold;
-    settings.hold_time = config.settling.hold_time;
-    settings.local_damping = config.settling.local_damping;
-    settings.damping_onset = config.settling.damping_onset;
-    settings.max_relative_overlap = config.run.overlap_limit;
-    settings.equivalent_diameter = config.particles.equivalent_diameter;
-    settings.flat_smoothing = config.material.flat_smoothing;
-    return settings;
 }
 
 Simulation::Simulation(const SimulationSettings& settings) : settings_(settings) {
@@ -185,17 +106,17 @@ std::int64_t Simulation::add_particle(const Cylinder& shape, const Pose& pose, V
     return id;
 }
 
-void Simulation::insert_particles(const Config& config) {
-    const Cylinder shape = particle_shape(config.particles);
+void Simulation::insert_particles(const InsertionSettings& insertion) {
+    const Cylinder shape = insertion.shape;
     const double r = bounding_radius(shape);
-    const auto count = static_cast<std::size_t>(config.particles.count);
-    const double width_x = config.box.width_x, width_y = config.box.width_y;
-    const double z_low = config.insertion.fill_bottom + r, z_high = config.box.height - r;
+    const auto count = static_cast<std::size_t>(insertion.count);
+    const double width_x = insertion.width_x, width_y = insertion.width_y;
+    const double z_low = insertion.fill_bottom + r, z_high = insertion.height - r;
     if (!(z_high > z_low)) {
         throw SetupError(
             format("insertion: the fill region from %.6g m to %.6g m is lower than "
                    "one bounding diameter %.6g m",
-                   config.insertion.fill_bottom, config.box.height, 2.0 * r));
+                   insertion.fill_bottom, insertion.height, 2.0 * r));
     }
     // No two cylinders overlap (the exact narrow phase decides wherever bounding spheres meet,
     // so rods and disks can be placed far beyond the jamming of their bounding spheres, which
@@ -212,9 +133,9 @@ void Simulation::insert_particles(const Config& config) {
     };
     std::vector<Pose> placed;
     placed.reserve(count);
-    PeriodicBox box{{0.0, 0.0, 0.0}, {width_x, width_y, config.box.height}, true, true};
+    PeriodicBox box{{0.0, 0.0, 0.0}, {width_x, width_y, insertion.height}, true, true};
 
-    std::mt19937_64 rng(static_cast<std::uint64_t>(config.run.seed));
+    std::mt19937_64 rng(static_cast<std::uint64_t>(insertion.seed));
     // Random sequential addition slows down sharply near its jamming fraction; this many tries
     // per particle lets it get close before giving up with a message.
     constexpr std::int64_t attempts_per_particle = 20000;
@@ -254,24 +175,22 @@ void Simulation::insert_particles(const Config& config) {
             done = true;
         }
         if (!done) {
-            const double region =
-                width_x * width_y * (config.box.height - config.insertion.fill_bottom);
+            const double region = width_x * width_y * (insertion.height - insertion.fill_bottom);
             throw SetupError(format(
                 "insertion: placed only %zu of %zu particles in the fill region %.4g x %.4g x "
                 "%.4g m (from insertion.fill_bottom = %.4g m to box.height = %.4g m) after %lld "
                 "random tries; the requested cylinders would fill %.1f %% of it, and random "
                 "placement of randomly oriented cylinders jams far below dense packing: raise "
                 "box.height or lower particles.count",
-                placed.size(), count, width_x, width_y,
-                config.box.height - config.insertion.fill_bottom, config.insertion.fill_bottom,
-                config.box.height, static_cast<long long>(attempts),
+                placed.size(), count, width_x, width_y, insertion.height - insertion.fill_bottom,
+                insertion.fill_bottom, insertion.height, static_cast<long long>(attempts),
                 100.0 * static_cast<double>(count) * volume(shape) / region));
         }
     }
     // Velocities drawn after all poses, per particle in id order.
     for (std::size_t k = 0; k < count; ++k) {
         const Vec3 direction = random_unit_vector(rng);
-        const double speed = config.insertion.initial_speed * uniform01(rng);
+        const double speed = insertion.initial_speed * uniform01(rng);
         add_particle(shape, placed[k], speed * direction, {});
     }
 }

@@ -53,12 +53,11 @@
 #include "engine/neighbor_grid.hpp"
 #include "engine/rigid_body.hpp"
 #include "geometry/cylinder.hpp"
+#include "model/gravity.hpp"
 #include "model/hertz_mindlin.hpp"
 #include "model/time_step.hpp"
 
 namespace cylpack {
-
-struct Config;
 
 // A NaN or an excessive overlap: the run cannot go on. step is the step at which it was found;
 // the ids are the particles involved (id_j = -1 for the floor or when only one is involved).
@@ -81,19 +80,20 @@ class SetupError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// Everything the time loop needs, in SI units; from a Config by simulation_settings().
+// Everything the time loop needs, in SI units; from a Config by simulation_settings()
+// (io/simulation_config.hpp).
 struct SimulationSettings {
     Material material;
-    PeriodicBox box;                         // x/y periodic; z from the floor at 0 up to box.height
-    Vec3 gravity{0.0, 0.0, -9.81};           // m/s^2
-    bool floor = true;                       // the plane z = 0, normal +z
-    double time_step = 0.0;                  // s, > 0
-    double skin = 0.0;                       // m; 0 = chosen at each rebuild (simulation.cpp)
-    int threads = 1;                         // 0 = all cores
-    double max_time = 10.0;                  // s
-    std::int64_t max_steps = 0;              // 0 = unlimited
-    double kinetic_energy_threshold = 1e-5;  // mean kinetic energy / (m g d_p)
-    double hold_time = 0.1;                  // s
+    PeriodicBox box;  // x/y periodic; z from the floor at 0 up to box.height
+    Vec3 gravity{0.0, 0.0, -standard_gravity};  // m/s^2
+    bool floor = true;                          // the plane z = 0, normal +z
+    double time_step = 0.0;                     // s, > 0
+    double skin = 0.0;                          // m; 0 = chosen at each rebuild (simulation.cpp)
+    int threads = 1;                            // 0 = all cores
+    double max_time = 10.0;                     // s
+    std::int64_t max_steps = 0;                 // 0 = unlimited
+    double kinetic_energy_threshold = 1e-5;     // mean kinetic energy / (m g d_p)
+    double hold_time = 0.1;                     // s
     // Settled (settled_now()): the mean of the relative kinetic energy over the last
     // settling_window_fraction x hold_time (in whole steps) stays below the threshold for
     // hold_time. The window filters the single-step spikes of a resting bed (face-down particles
@@ -115,23 +115,17 @@ struct SimulationSettings {
     double flat_smoothing = 1.0;
 };
 
-// The one material of particles and floor (config material.* and particles.density).
-Material material_of(const Config& config);
-
-// The time step a run uses and why.
-struct TimeStepChoice {
-    double time_step = 0.0;  // s
-    std::string reason;
-    bool warning = false;  // a user step above the recommended one (accepted)
-    TimeStepEstimate estimate;
+// What insert_particles places, in SI units; from a Config by insertion_settings()
+// (io/simulation_config.hpp).
+struct InsertionSettings {
+    std::int64_t count = 0;
+    Cylinder shape;
+    double width_x = 0.0, width_y = 0.0;  // m, the periodic box
+    double height = 0.0;                  // m, the top of the fill region
+    double fill_bottom = 0.0;             // m, its bottom
+    std::int64_t seed = 1;
+    double initial_speed = 0.0;  // m/s, the largest insertion speed
 };
-
-// Impact speed sqrt(2 g H) + insertion speed for a fall from the top of the box; the estimate
-// at that speed; run.time_step judged against it. Throws SetupError for an unstable user step.
-TimeStepChoice choose_time_step(const Config& config);
-
-// Settings from a config (time step from choose_time_step).
-SimulationSettings simulation_settings(const Config& config, const TimeStepChoice& time_step);
 
 // One touching pair, i < j (ids). The geometry's normal points from i to j's image next to i.
 struct PairContact {
@@ -237,12 +231,11 @@ class Simulation {
     std::int64_t add_particle(const Cylinder& shape, const Pose& pose, Vec3 velocity = {},
                               Vec3 angular_velocity = {});
 
-    // Random non-overlapping insertion of config.particles.count particles in the fill region
+    // Random non-overlapping insertion of insertion.count particles in the fill region
     // (no two cylinders overlap, by the exact narrow phase, periodic in x/y), axes uniform on the
     // sphere, velocities of uniform random direction and speed in [0, insertion.initial_speed].
-    // run.seed fixes it.
-    // Throws SetupError with the numbers if they do not fit.
-    void insert_particles(const Config& config);
+    // insertion.seed fixes it. Throws SetupError with the numbers if they do not fit.
+    void insert_particles(const InsertionSettings& insertion);
 
     // Neighbour search, narrow phase, contact law and reduction at the current state; step()
     // calls it, and it is public so tests can look at contacts without moving anything.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "io/simulation_config.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace cylpack::io {

@@ -248,8 +248,8 @@ RunPacking read_packing_csv(const std::filesystem::path& path) {
     return packing;
 }
 
-std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::path& path,
-                                                       std::size_t particle_count) {
+std::vector<ContactRecord> read_contacts_csv(const std::filesystem::path& path,
+                                             std::size_t particle_count) {
     const CsvTable table = read_table(path);
     Problems problems(path.string());
     const auto position =
@@ -260,13 +260,13 @@ std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::pa
     const std::size_t wall_column = locate_optional_column(table.header, "wall", problems);
     problems.throw_if_any();
 
-    std::vector<analysis::ContactRecord> contacts;
+    std::vector<ContactRecord> contacts;
     contacts.reserve(table.rows.size());
     const auto read_particle = [&](const CsvRecord& row, std::size_t column, std::string_view name,
                                    bool wall_allowed, int& out) {
         const std::string_view field = trim_field(row.fields[position[column]]);
         if (wall_allowed && field == "wall") {  // the older form
-            out = analysis::wall_id;
+            out = static_cast<int>(wall_id);
             return true;
         }
         long long id = 0;
@@ -277,8 +277,8 @@ std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::pa
                              (wall_allowed ? ", -1 for a wall, or `wall`" : ""));
             return false;
         }
-        if (wall_allowed && id == analysis::wall_id) {
-            out = analysis::wall_id;
+        if (wall_allowed && id == wall_id) {
+            out = static_cast<int>(wall_id);
             return true;
         }
         if (id < 0 || static_cast<std::size_t>(id) >= particle_count) {
@@ -328,11 +328,11 @@ std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::pa
         return ok;
     };
     for (const CsvRecord& row : table.rows) {
-        analysis::ContactRecord c;
+        ContactRecord c;
         bool ok = read_particle(row, c_i, "i", false, c.i);
         const bool j_ok = read_particle(row, c_j, "j", true, c.j);
         ok = j_ok && ok;
-        if (j_ok) ok = check_partner_and_wall(row, c.j == analysis::wall_id) && ok;
+        if (j_ok) ok = check_partner_and_wall(row, c.j == wall_id) && ok;
         if (ok && c.i == c.j) {
             problems.add(
                 row.line, position[c_j] + 1,
@@ -375,7 +375,7 @@ std::optional<std::size_t> recorded_count(const nlohmann::json& summary, const c
 }  // namespace
 
 void check_contact_counts(const std::filesystem::path& directory,
-                          const std::vector<analysis::ContactRecord>& contacts) {
+                          const std::vector<ContactRecord>& contacts) {
     const std::filesystem::path summary_path = directory / "summary.json";
     std::ifstream in(summary_path, std::ios::binary);
     if (!in) return;
@@ -385,7 +385,7 @@ void check_contact_counts(const std::filesystem::path& directory,
     const auto walls = recorded_count(summary, "wall_contacts");
     if (!pairs || !walls) return;
     std::size_t wall_rows = 0;
-    for (const auto& c : contacts) wall_rows += c.j == analysis::wall_id ? 1 : 0;
+    for (const auto& c : contacts) wall_rows += c.j == wall_id ? 1 : 0;
     const std::size_t pair_rows = contacts.size() - wall_rows;
     if (pair_rows == *pairs && wall_rows == *walls) return;
     throw RunReadError({(directory / "contacts.csv").string() + ": expected " +

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "analysis/structure.hpp"
 #include "geometry/cylinder.hpp"
 #include "io/config.hpp"
+#include "io/contact_record.hpp"
 
 namespace cylpack::io {
 
@@ -36,7 +36,7 @@ struct RunData {
     std::filesystem::path directory;
     Config config;
     RunPacking packing;
-    std::vector<analysis::ContactRecord> contacts;  // file order; j = analysis::wall_id for walls
+    std::vector<ContactRecord> contacts;  // file order; j = wall_id for walls
 };
 
 // packing.csv: header naming at least id,x,y,z,qw,qx,qy,qz,R,L,vx,vy,vz,wx,wy,wz (any order,
@@ -51,9 +51,9 @@ RunPacking read_packing_csv(const std::filesystem::path& path);
 // partner (`particle` or `wall`, as j says) and wall (a DESIGN.md wall name in a wall row, empty in
 // a particle row). The scenario is a DESIGN.md label (`none` included). Throws RunReadError as
 // read_packing_csv does, and for ids out of range, i == j, partner or wall at odds with j, and
-// unknown scenario labels. The wall's name is checked, not kept: every wall is analysis::wall_id.
-std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::path& path,
-                                                       std::size_t particle_count);
+// unknown scenario labels. The wall's name is checked, not kept: every wall is wall_id.
+std::vector<ContactRecord> read_contacts_csv(const std::filesystem::path& path,
+                                             std::size_t particle_count);
 
 // contacts.csv's rows against the counts pour recorded in directory/summary.json from the same
 // state (pair_contacts, wall_contacts): a file cut at a row boundary reads without a syntax
@@ -61,7 +61,7 @@ std::vector<analysis::ContactRecord> read_contacts_csv(const std::filesystem::pa
 // and found; does nothing where summary.json is absent, does not parse or lacks the counts (a run
 // directory another tool wrote).
 void check_contact_counts(const std::filesystem::path& directory,
-                          const std::vector<analysis::ContactRecord>& contacts);
+                          const std::vector<ContactRecord>& contacts);
 
 // The whole run: config.toml through load_config (its ConfigError becomes a RunReadError that
 // names the file), then packing.csv and contacts.csv, checked against summary.json's counts

@@ -42,6 +42,7 @@
 
 #include "contact/contact_geometry.hpp"
 #include "geometry/vec.hpp"
+#include "io/contact_record.hpp"
 
 namespace cylpack::io {
 
@@ -67,9 +68,6 @@ struct ParticleFrameView {
 
     std::size_t size() const { return position.size(); }
 };
-
-// The particle id that stands for a wall in ContactFrameView::id_j.
-inline constexpr std::int64_t wall_id = -1;
 
 // One frame of the contact list, all spans of the same size M. Each contact is drawn as a line
 // from `start` (centre of i) to `end`: the centre of j as seen from i (its nearest periodic image,

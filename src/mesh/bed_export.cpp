@@ -64,7 +64,7 @@ void write(const std::filesystem::path& path, const std::string& contents,
 // The pairs of contacts.csv whose cylinders, shrunk by F about their centres, still overlap.
 void check_contacts(const std::filesystem::path& run, const io::RunPacking& packing,
                     const PeriodicBox& box, double shrink, BedExportSummary& summary) {
-    std::vector<analysis::ContactRecord> contacts;
+    std::vector<io::ContactRecord> contacts;
     try {
         contacts = io::read_contacts_csv(run / "contacts.csv", packing.poses.size());
     } catch (const io::RunReadError& e) {
@@ -77,7 +77,7 @@ void check_contacts(const std::filesystem::path& run, const io::RunPacking& pack
         return Cylinder{shrink * c.radius, shrink * c.length};
     };
     for (const auto& c : contacts) {
-        if (c.j == analysis::wall_id) continue;
+        if (c.j == io::wall_id) continue;
         ++summary.pair_contacts;
         const Pose& pose_i = packing.poses[static_cast<std::size_t>(c.i)];
         Pose pose_j = packing.poses[static_cast<std::size_t>(c.j)];

@@ -14,6 +14,7 @@
 #include <variant>
 
 #include "engine/simulation.hpp"
+#include "io/simulation_config.hpp"
 
 namespace cylpack::sweep {
 namespace {
