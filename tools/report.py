@@ -27,6 +27,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import render_bed  # noqa: E402  (beside this file)
+from cylpack_constants import GRAVITY  # noqa: E402
 
 try:
     import tomllib  # Python >= 3.11 (Debian 12)
@@ -44,7 +45,6 @@ PARAVIEW = ("In ParaView: File > Open particles.pvd (the pour as an animation, o
             "transform. contacts.pvd (File > Open) is the contact network, one line per contact "
             "coloured by the normal force fn; surfaces.vtp (File > Open) is the settled bed as "
             "cylinder surfaces.")
-GRAVITY = 9.81  # m/s^2, the engine's default (analysis/analyze_run.hpp standard_gravity)
 
 
 def warn(message):

@@ -12,6 +12,7 @@ import pathlib
 import re
 
 from contacts_csv import contact_row
+from cylpack_constants import GRAVITY
 
 CASE_NAME = re.compile(r"ar([0-9.]+)(_r[0-9]+)?")
 
@@ -110,7 +111,7 @@ def force_network_segments(case):
             density = float(tomllib.load(f)["particles"]["density"])
     except (ImportError, OSError, ValueError, KeyError):
         pass
-    weight = density * math.pi * dp ** 3 / 4.0 * 9.81
+    weight = density * math.pi * dp ** 3 / 4.0 * GRAVITY
     segments = []
     for c in contacts:
         if c["partner"] == "wall":

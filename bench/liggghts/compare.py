@@ -48,7 +48,8 @@ MU_N = 0.3            # damping ratio (ours)
 B = math.sqrt(6.0 / 5.0) * MU_N
 RESTITUTION_LIGGGHTS = math.exp(-math.pi * B / math.sqrt(1.0 - B * B))   # 0.3352
 RESTITUTION_OURS_CLIPPED = 0.4231   # what our clipped force gives head-on (cylpack pour prints it)
-GRAVITY = 9.81
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from cylpack_constants import GRAVITY  # noqa: E402  (cylpack's g, given to LIGGGHTS too)
 
 
 def next_prime(n):
