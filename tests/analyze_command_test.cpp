@@ -482,7 +482,9 @@ TEST_F(AnalyzeCommand, ThreadCountIsStatedAndChangesNoNumber) {
     for (int threads : {1, 2}) {
         const CommandResult run = analyze(" --threads " + std::to_string(threads));
         ASSERT_EQ(run.status, 0) << run.err;
-        EXPECT_NE(run.out.find(" s, " + std::to_string(threads) + " threads\n"), std::string::npos)
+        EXPECT_NE(run.out.find(" s, " + std::to_string(threads) +
+                               (threads == 1 ? " thread\n" : " threads\n")),
+                  std::string::npos)
             << run.out;
         nlohmann::json j = analysis();
         EXPECT_EQ(j["timing"]["threads"].get<int>(), threads);
