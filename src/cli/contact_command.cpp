@@ -13,6 +13,7 @@
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -21,6 +22,7 @@
 #include "cli/commands.hpp"
 #include "contact/cylinder_cylinder.hpp"
 #include "contact/smoothed_contact.hpp"
+#include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 
 namespace cylpack::cli {
@@ -259,16 +261,28 @@ int run_contact(const std::string& input, const std::string& output, double flat
     std::istream& in = input == "-" ? std::cin : file;
 
     // The pairs are read, checked and answered one row at a time, so that a file of any length
-    // takes the memory of one row. The results go to a temporary file beside the output, renamed
-    // into place once every row has been read without a problem (else removed), so that the
-    // output is either complete or untouched; standard output gets each row as it is answered.
-    const std::string temporary = output + ".tmp." + std::to_string(::getpid());
-    std::ofstream out_file;
-    const auto discard = [&] {
-        if (out_file.is_open()) {
-            out_file.close();
-            std::remove(temporary.c_str());
-        }
+    // takes the memory of one row (and a buffer of results). The results go to an AtomicFile
+    // beside the output (its temporary name carries the process id, so that two commands writing
+    // one output do not share it), renamed into place once every row has been read without a
+    // problem (else removed), so that the output is either complete or untouched; standard output
+    // gets the rows as they are answered.
+    std::optional<io::AtomicFile> out_file;
+    std::string buffer;
+    const auto flush = [&] {
+        if (out_file)
+            out_file->write(buffer);
+        else
+            std::cout << buffer;
+        buffer.clear();
+    };
+    const auto emit = [&](std::string_view text) {
+        buffer.append(text);
+        if (buffer.size() >= (std::size_t{1} << 20)) flush();
+    };
+    const auto cannot_write = [&](const std::string& reason) {
+        std::cerr << "cylpack contact: cannot write output file '" << output << "': " << reason
+                  << '\n';
+        return 2;
     };
     Diagnostics diagnostics(source);
     try {
@@ -279,73 +293,61 @@ int run_contact(const std::string& input, const std::string& output, double flat
             return 2;
         }
         if (output != "-") {
-            out_file.open(temporary, std::ios::binary | std::ios::trunc);
-            if (!out_file) {
-                std::cerr << "cylpack contact: cannot write output file '" << output
-                          << "': " << std::strerror(errno) << '\n';
-                return 2;
+            try {
+                out_file.emplace(output, ".tmp." + std::to_string(::getpid()));
+            } catch (const std::runtime_error& e) {
+                return cannot_write(e.what());
             }
         }
-        std::ostream& out = output == "-" ? std::cout : out_file;
         const bool model = flat_smoothing > 0.0;
-        out << output_header << (model ? ",force_factor\n" : "\n");
+        emit(std::string(output_header) + (model ? ",force_factor\n" : "\n"));
         io::CsvRecord row;
         Pair pair;
         while (reader.next(row)) {
             // After a bad row the rest is only checked, so that every problem is reported.
             if (!read_pair(row, position, diagnostics, pair) || diagnostics.any()) continue;
-            out << result_record(
+            emit(result_record(
                 pair,
                 model ? smoothed_collide(pair.cylinder_i, pair.pose_i, pair.cylinder_j, pair.pose_j,
                                          flat_smoothing)
                       : collide(pair.cylinder_i, pair.pose_i, pair.cylinder_j, pair.pose_j),
-                model);
+                model));
         }
     } catch (const io::CsvError& e) {
-        discard();
         diagnostics.print(std::cerr);
         std::cerr << "cylpack contact: " << source
                   << (e.line() > 0 ? ":" + std::to_string(e.line()) : "") << ": " << e.what()
                   << '\n';
         return 2;
+    } catch (const std::runtime_error& e) {
+        // A write of the output that failed (its temporary file is gone with out_file).
+        if (out_file) return cannot_write(e.what());
+        std::cerr << "cylpack contact: " << e.what() << '\n';
+        return 2;
     } catch (const std::exception& e) {
-        discard();
         std::cerr << "cylpack contact: " << e.what() << '\n';
         return 2;
     }
     if (diagnostics.any()) {
-        discard();
         diagnostics.print(std::cerr);
         return 2;
     }
     if (input != "-" && file.bad()) {
-        discard();
         std::cerr << "cylpack contact: cannot read '" << input << "'\n";
         return 2;
     }
-
-    if (output == "-") {
+    try {
+        flush();
+        if (out_file) out_file->commit();
+    } catch (const std::runtime_error& e) {
+        return cannot_write(e.what());
+    }
+    if (!out_file) {
         std::cout << std::flush;
         if (!std::cout) {
             std::cerr << "cylpack contact: cannot write to standard output\n";
             return 2;
         }
-        return 0;
-    }
-    out_file.flush();
-    if (!out_file) {
-        discard();
-        std::cerr << "cylpack contact: cannot write output file '" << output << "': write failed\n";
-        return 2;
-    }
-    out_file.close();
-    std::error_code ec;
-    std::filesystem::rename(temporary, output, ec);
-    if (ec) {
-        std::remove(temporary.c_str());
-        std::cerr << "cylpack contact: cannot write output file '" << output
-                  << "': " << ec.message() << '\n';
-        return 2;
     }
     return 0;
 }

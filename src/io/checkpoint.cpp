@@ -11,6 +11,8 @@
 #include <sstream>
 #include <type_traits>
 
+#include "io/atomic_file.hpp"
+
 namespace cylpack::io {
 namespace {
 
@@ -290,14 +292,6 @@ T read_header_value(std::string_view bytes, std::size_t offset) {
     return v;
 }
 
-void sync_or_throw(int fd, const std::string& what) {
-    if (::fsync(fd) != 0) {
-        const int error = errno;
-        ::close(fd);
-        throw std::runtime_error("cannot fsync " + what + ": " + std::strerror(error));
-    }
-}
-
 }  // namespace
 
 std::uint64_t fnv1a_64(std::string_view bytes) {
@@ -359,44 +353,12 @@ Checkpoint parse_checkpoint(std::string_view bytes, const std::string& source_na
 }
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
-    const std::string bytes = serialize_checkpoint(checkpoint);
-    const std::string temporary = path.string() + ".tmp";
     // A write that fails (a full disk: ENOSPC) removes its temporary file, so that no
     // checkpoint.bin.tmp is left behind; the checkpoint under the final name keeps the last
-    // good state.
-    try {
-        const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-        if (fd < 0)
-            throw std::runtime_error("cannot create " + temporary + ": " + std::strerror(errno));
-        std::size_t written = 0;
-        while (written < bytes.size()) {
-            const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-            if (n < 0) {
-                if (errno == EINTR) continue;
-                const int error = errno;
-                ::close(fd);
-                throw std::runtime_error("cannot write " + temporary + ": " + std::strerror(error));
-            }
-            written += static_cast<std::size_t>(n);
-        }
-        sync_or_throw(fd, temporary);
-        ::close(fd);
-        std::error_code error;
-        std::filesystem::rename(temporary, path, error);
-        if (error)
-            throw std::runtime_error("cannot rename " + temporary + " to " + path.string() + ": " +
-                                     error.message());
-    } catch (const std::runtime_error&) {
-        ::unlink(temporary.c_str());
-        throw;
-    }
-    // The rename itself is durable only once the directory is synced.
-    const std::filesystem::path parent = path.has_parent_path() ? path.parent_path() : ".";
-    const int directory = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (directory >= 0) {
-        ::fsync(directory);
-        ::close(directory);
-    }
+    // good state. Durable: synced before the rename, and its directory after.
+    AtomicFile file(path);
+    file.write(serialize_checkpoint(checkpoint));
+    file.commit(/*durable=*/true);
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& path) {

@@ -36,38 +36,6 @@ void append_numbers(std::string& out, std::initializer_list<double> values) {
 
 }  // namespace
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view text) {
-    const std::string temporary = path.string() + ".tmp";
-    // A write that fails (a full disk: ENOSPC) removes its temporary file, so that neither a
-    // partial file under the final name nor a .tmp is left behind.
-    const auto fail = [&temporary](const std::string& what, int error) {
-        ::unlink(temporary.c_str());
-        throw std::runtime_error(what + " " + temporary + ": " + std::strerror(error));
-    };
-    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) fail("cannot create", errno);
-    std::size_t written = 0;
-    while (written < text.size()) {
-        const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            const int error = n < 0 ? errno : ENOSPC;
-            ::close(fd);
-            fail("cannot write", error);
-        }
-        written += static_cast<std::size_t>(n);
-    }
-    // close() reports what a delayed write could not store (NFS, some full file systems).
-    if (::close(fd) != 0) fail("cannot write", errno);
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error) {
-        ::unlink(temporary.c_str());
-        throw std::runtime_error("cannot rename " + temporary + " to " + path.string() + ": " +
-                                 error.message());
-    }
-}
-
 std::string packing_csv(const Simulation& s) {
     std::string out(packing_header);
     out += '\n';

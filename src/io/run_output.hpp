@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "io/atomic_file.hpp"
 #include "io/simulation_config.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -21,11 +22,6 @@ inline constexpr std::string_view contacts_header =
 // The name of the only wall the engine has, in contacts.csv's `wall` column (DESIGN.md names the
 // rest); its j is wall_id, -1, as in the VTK frames.
 inline constexpr std::string_view floor_wall_name = "floor";
-
-// Writes text to path through "<path>.tmp" and a rename, so a reader never sees half a file.
-// Throws std::runtime_error naming the file and the system's reason (e.g. "No space left on
-// device"); a failed write removes the .tmp and leaves path as it was.
-void write_file_atomic(const std::filesystem::path& path, std::string_view text);
 
 // One row per particle in id order; state numbers as %.17g (exact round trip); w is the world
 // angular velocity, rad/s.

@@ -20,32 +20,21 @@
 #include <vector>
 
 #include "geometry/cylinder.hpp"
+#include "io/atomic_file.hpp"
 
 namespace cylpack::io {
 namespace {
 
-// Bytes are gathered in one buffer and handed to stdio in large blocks: a 10,000-particle surface
-// frame is ~50 MB of ASCII, and per-value stream insertion or string building would dominate the
-// run. The file is "<path>.tmp" until commit() renames it; destruction without commit() removes it.
-class AtomicFile {
+// Bytes are gathered in one buffer and handed to the file in large blocks: a 10,000-particle
+// surface frame is ~50 MB of ASCII, and per-value stream insertion or string building would
+// dominate the run. The file is an AtomicFile ("<path>.tmp" until commit() renames it).
+class BufferedFile {
   public:
-    explicit AtomicFile(std::filesystem::path path)
-        : path_(std::move(path)), temp_path_(path_.string() + ".tmp") {
-        file_ = std::fopen(temp_path_.c_str(), "wb");
-        if (file_ == nullptr) fail("cannot create", errno);
+    explicit BufferedFile(std::filesystem::path path) : file_(std::move(path)) {
         buffer_.reserve(flush_threshold + 4096);
     }
-    AtomicFile(const AtomicFile&) = delete;
-    AtomicFile& operator=(const AtomicFile&) = delete;
-    ~AtomicFile() {
-        if (file_ != nullptr) std::fclose(file_);
-        if (!committed_) {
-            std::error_code ignored;
-            std::filesystem::remove(temp_path_, ignored);
-        }
-    }
 
-    const std::filesystem::path& path() const { return path_; }
+    const std::filesystem::path& path() const { return file_.path(); }
 
     void text(std::string_view s) {
         buffer_.append(s);
@@ -61,15 +50,7 @@ class AtomicFile {
 
     void commit() {
         flush();
-        std::FILE* file = std::exchange(file_, nullptr);
-        if (std::fclose(file) != 0) fail("cannot write", errno);
-        std::error_code error;
-        std::filesystem::rename(temp_path_, path_, error);
-        if (error) {
-            throw std::runtime_error("cannot rename " + temp_path_.string() + " to " +
-                                     path_.string() + ": " + error.message());
-        }
-        committed_ = true;
+        file_.commit();
     }
 
   private:
@@ -85,22 +66,12 @@ class AtomicFile {
 
     void flush() {
         if (buffer_.empty()) return;
-        if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
-            fail("cannot write", errno);
-        }
+        file_.write(buffer_);
         buffer_.clear();
     }
 
-    [[noreturn]] void fail(const char* what, int error_number) const {
-        throw std::runtime_error(std::string(what) + " " + temp_path_.string() + " (for " +
-                                 path_.string() + "): " + std::strerror(error_number));
-    }
-
-    std::filesystem::path path_;
-    std::filesystem::path temp_path_;
-    std::FILE* file_ = nullptr;
+    AtomicFile file_;
     std::string buffer_;
-    bool committed_ = false;
 };
 
 // The VTK type name of each value type the writers store.
@@ -308,7 +279,7 @@ class VtkXmlFile {
         block_.clear();
     }
 
-    AtomicFile out_;
+    BufferedFile out_;
     VtkEncoding encoding_;
     // The array being written.
     std::string array_name_;
