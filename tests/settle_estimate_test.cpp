@@ -101,4 +101,21 @@ TEST(SettleEstimate, NeverBeforeNowPlusTheHold) {
     EXPECT_GE(estimate.settle_time, 0.4 + criterion.hold_time - 1e-12);
 }
 
+// The rate over the last span: a run at 100 steps/s for 100 s, then 10 steps/s for 100 s, is at
+// 10 steps/s over its last minute (its mean since the start: 55).
+TEST(RecentStepRate, FollowsTheLastSpanNotTheMean) {
+    std::vector<cylpack::RateSample> samples;
+    std::int64_t steps = 0;
+    for (int second = 0; second <= 200; ++second) {
+        samples.push_back({static_cast<double>(second), steps});
+        steps += second < 100 ? 100 : 10;
+    }
+    EXPECT_DOUBLE_EQ(cylpack::recent_step_rate(samples, 60.0), 10.0);
+    // A history shorter than the span: the rate since its first point.
+    const std::vector<cylpack::RateSample> short_history{{0.0, 0}, {10.0, 500}, {20.0, 1500}};
+    EXPECT_DOUBLE_EQ(cylpack::recent_step_rate(short_history, 60.0), 75.0);
+    samples.resize(1);  // one point: no time has passed
+    EXPECT_EQ(cylpack::recent_step_rate(samples, 60.0), 0.0);
+}
+
 }  // namespace

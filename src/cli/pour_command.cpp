@@ -188,23 +188,36 @@ class SettleHistory {
         const std::vector<EnergySample> samples(samples_.begin(), samples_.end());
         return estimate_settle_time(samples, criterion_, fit_span_);
     }
+    // The progress in wall time, at most a point a second, for the rate of the last minute.
+    void add_rate(double wall, std::int64_t steps) {
+        if (rates_.empty() || wall >= rates_.back().wall + 1.0) rates_.push_back({wall, steps});
+        while (rates_.size() > 2 && rates_[1].wall <= wall - rate_span) rates_.pop_front();
+    }
+    double rate(double wall, std::int64_t steps) const {
+        std::vector<RateSample> samples(rates_.begin(), rates_.end());
+        samples.push_back({wall, steps});
+        return recent_step_rate(samples, rate_span);
+    }
 
   private:
+    static constexpr double rate_span = 60.0;  // s of wall time
     SettleCriterion criterion_;
     double fit_span_;
     std::int64_t window_steps_;
     std::deque<EnergySample> samples_;
+    std::deque<RateSample> rates_{RateSample{0.0, 0}};
 };
 
+// recent_rate: steps per wall second over the last minute, for the times left.
 std::string progress_line(const Simulation& s, double wall_seconds, std::int64_t steps_done,
-                          const SettleEstimate& settle) {
+                          const SettleEstimate& settle, double recent_rate) {
     const Progress p = s.progress();
     const double steps_per_second =
         wall_seconds > 0.0 ? static_cast<double>(steps_done) / wall_seconds : 0.0;
     const double step = s.settings().time_step;
-    // Wall seconds to simulated time t at the rate so far.
+    // Wall seconds to simulated time t at the recent rate.
     const auto wall_to = [&](double t) {
-        return steps_per_second > 0.0 ? std::max(0.0, (t - p.time) / step) / steps_per_second : 0.0;
+        return recent_rate > 0.0 ? std::max(0.0, (t - p.time) / step) / recent_rate : 0.0;
     };
     const double max_time = s.settings().max_time;
     std::string settle_text;
@@ -571,15 +584,17 @@ int run_pour(const PourOptions& options) {
             const double wall = std::chrono::duration<double>(now - start).count();
             const std::int64_t steps_this_session = s.step_count() - description.resumed_at_step;
             settle_history.add(s);
+            settle_history.add_rate(wall, steps_this_session);
             if (log.terminal() && now - last_refresh > std::chrono::milliseconds(500)) {
                 last_refresh = now;
-                log.transient(
-                    progress_line(s, wall, steps_this_session, settle_history.estimate()));
+                log.transient(progress_line(s, wall, steps_this_session, settle_history.estimate(),
+                                            settle_history.rate(wall, steps_this_session)));
             }
             if (s.time() >= next_percent) {
                 next_percent += percent;
                 const std::string line =
-                    progress_line(s, wall, steps_this_session, settle_history.estimate());
+                    progress_line(s, wall, steps_this_session, settle_history.estimate(),
+                                  settle_history.rate(wall, steps_this_session));
                 if (log.terminal())
                     log.file_only(line);
                 else

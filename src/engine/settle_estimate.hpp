@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <vector>
@@ -90,6 +91,26 @@ inline SettleEstimate estimate_settle_time(std::span<const EnergySample> samples
     estimate.decay_time = -1.0 / slope;
     estimate.settle_time = now + std::max(0.0, crossing) + criterion.hold_time;
     return estimate;
+}
+
+// One point of a run's progress in wall time: seconds since the start and steps done.
+struct RateSample {
+    double wall = 0.0;
+    std::int64_t steps = 0;
+};
+
+// Steps per wall second over the last span seconds of samples (increasing wall time, the last
+// being now): from the latest sample at least span before now, or the first, to now. The rate
+// of a pour changes as its bed forms (more contacts a step) and as its machine gets busier, so
+// that the mean since the start misjudges what is left; 0 when no wall time has passed.
+inline double recent_step_rate(std::span<const RateSample> samples, double span) {
+    if (samples.size() < 2) return 0.0;
+    const RateSample& now = samples.back();
+    std::size_t from = 0;
+    for (std::size_t k = 0; k + 1 < samples.size(); ++k)
+        if (samples[k].wall <= now.wall - span) from = k;
+    const double wall = now.wall - samples[from].wall;
+    return wall > 0.0 ? static_cast<double>(now.steps - samples[from].steps) / wall : 0.0;
 }
 
 }  // namespace cylpack
