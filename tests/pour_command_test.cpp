@@ -203,25 +203,6 @@ TEST(PourCommand, UnstableTimeStepIsRefused) {
     EXPECT_NE(read_file(log).find("unstable"), std::string::npos) << read_file(log);
 }
 
-// A config whose particles random insertion cannot place in its box (300 cylinders in a fill
-// region that they would fill to 31 %, past where random placement jams) is an input error:
-// exit status 2 (DESIGN.md), with the message that says what to change (it exited 1).
-TEST(PourCommand, InsertionThatCannotPlaceTheParticlesIsAnInputError) {
-    const auto directory = fresh_directory("insertion_jams");
-    const auto log = directory.string() + ".out";
-    EXPECT_EQ(run("--set particles.count=300 --set box.width_x=0.05 --set box.width_y=0.05 "
-                  "--set box.height=0.3 --set output.vtk_frames=false --no-analysis --threads 1 "
-                  "--out " +
-                      directory.string(),
-                  log),
-              2)
-        << read_file(log);
-    EXPECT_NE(read_file(log).find("placed only"), std::string::npos) << read_file(log);
-    EXPECT_NE(read_file(log).find("raise box.height or lower particles.count"), std::string::npos)
-        << read_file(log);
-    std::filesystem::remove_all(directory);
-}
-
 // An invalid config is an input error, refused before anything runs: exit status 2 (DESIGN.md,
 // "Exit codes of every command"), with the key in the message.
 TEST(PourCommand, InvalidConfigExitsWithTwo) {
@@ -247,6 +228,8 @@ TEST(PourCommand, DirectoryAsTheCaseFileIsRefused) {
     std::filesystem::remove_all(case_directory);
 }
 
+// Particles that random insertion cannot place in the box are an input error: exit status 2
+// (DESIGN.md; it was 1), with the advice of what to change.
 TEST(PourCommand, ParticlesThatDoNotFitAreRefused) {
     const auto directory = fresh_directory("crowded");
     const auto log = directory.string() + ".out";
@@ -254,8 +237,10 @@ TEST(PourCommand, ParticlesThatDoNotFitAreRefused) {
                   "--set box.height=0.1 --out " +
                       directory.string(),
                   log),
-              1);
+              2);
     EXPECT_NE(read_file(log).find("of 150 particles"), std::string::npos) << read_file(log);
+    EXPECT_NE(read_file(log).find("raise box.height or lower particles.count"), std::string::npos)
+        << read_file(log);
 }
 
 // A count whose memory is more than the machine has: refused before anything is allocated,
