@@ -14,6 +14,7 @@
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
 #include "io/run_output.hpp"
+#include "io/simulation_config.hpp"
 #include "support/resting_depth.hpp"
 #include "walls/wall.hpp"
 
@@ -349,7 +350,7 @@ Simulation make_pour(const Config& config, int threads) {
     SimulationSettings settings = simulation_settings(config, choose_time_step(config));
     settings.threads = threads;
     Simulation s(settings);
-    s.insert_particles(config);
+    s.insert_particles(insertion_settings(config));
     return s;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -19,11 +20,13 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "engine/settle_estimate.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
 #include "io/directory_lock.hpp"
 #include "io/run_output.hpp"
+#include "io/simulation_config.hpp"
 #include "io/source_revision.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -164,19 +167,74 @@ std::string utc_timestamp() {
     return buffer;
 }
 
-std::string progress_line(const Simulation& s, double wall_seconds, std::int64_t steps_done) {
+// The windowed kinetic energy of the last steps, for the estimate of when the run settles.
+class SettleHistory {
+  public:
+    explicit SettleHistory(const SimulationSettings& settings)
+        : criterion_{settings.kinetic_energy_threshold, settings.hold_time},
+          fit_span_(3.0 * settings.hold_time),
+          window_steps_(std::llround(settings.settling_window_fraction * settings.hold_time /
+                                     settings.time_step)) {}
+    void add(const Simulation& s) {
+        // The windowed energy means nothing (0) until the window has filled.
+        if (s.step_count() < window_steps_) return;
+        samples_.push_back({s.time(), s.windowed_relative_kinetic_energy()});
+        // Kept: the fit's span, and a spell below the threshold as long as the hold (a longer
+        // one has settled the run).
+        while (samples_.front().time < s.time() - fit_span_ - criterion_.hold_time)
+            samples_.pop_front();
+    }
+    SettleEstimate estimate() const {
+        const std::vector<EnergySample> samples(samples_.begin(), samples_.end());
+        return estimate_settle_time(samples, criterion_, fit_span_);
+    }
+    // The progress in wall time, at most a point a second, for the rate of the last minute.
+    void add_rate(double wall, std::int64_t steps) {
+        if (rates_.empty() || wall >= rates_.back().wall + 1.0) rates_.push_back({wall, steps});
+        while (rates_.size() > 2 && rates_[1].wall <= wall - rate_span) rates_.pop_front();
+    }
+    double rate(double wall, std::int64_t steps) const {
+        std::vector<RateSample> samples(rates_.begin(), rates_.end());
+        samples.push_back({wall, steps});
+        return recent_step_rate(samples, rate_span);
+    }
+
+  private:
+    static constexpr double rate_span = 60.0;  // s of wall time
+    SettleCriterion criterion_;
+    double fit_span_;
+    std::int64_t window_steps_;
+    std::deque<EnergySample> samples_;
+    std::deque<RateSample> rates_{RateSample{0.0, 0}};
+};
+
+// recent_rate: steps per wall second over the last minute, for the times left.
+std::string progress_line(const Simulation& s, double wall_seconds, std::int64_t steps_done,
+                          const SettleEstimate& settle, double recent_rate) {
     const Progress p = s.progress();
     const double steps_per_second =
         wall_seconds > 0.0 ? static_cast<double>(steps_done) / wall_seconds : 0.0;
-    const double remaining_steps =
-        std::max(0.0, (s.settings().max_time - p.time) / s.settings().time_step);
-    const double eta = steps_per_second > 0.0 ? remaining_steps / steps_per_second : 0.0;
+    const double step = s.settings().time_step;
+    // Wall seconds to simulated time t at the recent rate.
+    const auto wall_to = [&](double t) {
+        return recent_rate > 0.0 ? std::max(0.0, (t - p.time) / step) / recent_rate : 0.0;
+    };
+    const double max_time = s.settings().max_time;
+    std::string settle_text;
+    if (!settle.known)
+        settle_text = "settle: no estimate yet (kinetic energy not decaying)";
+    else if (settle.settle_time > max_time)
+        settle_text = format("settle after max_time (estimate: t = %.3g s)", settle.settle_time);
+    else
+        settle_text = format("settle in ~%.0f s (estimate: t = %.3g s)",
+                             wall_to(settle.settle_time), settle.settle_time);
     // wall: this session's elapsed seconds, so that a log gives simulated against wall time.
     return format(
         "t = %.4f s  step %lld  wall %.1f s  %.0f steps/s  KE/(N m g d_p) = %.3e  "
-        "contacts %zu + %zu wall  max overlap %.3e m  ETA (to max_time) %.0f s",
+        "contacts %zu + %zu wall  max overlap %.3e m  %s; max_time in %.0f s (bound)",
         p.time, static_cast<long long>(p.step), wall_seconds, steps_per_second,
-        p.relative_kinetic_energy, p.pair_contacts, p.wall_contacts, p.max_overlap, eta);
+        p.relative_kinetic_energy, p.pair_contacts, p.wall_contacts, p.max_overlap,
+        settle_text.c_str(), wall_to(max_time));
 }
 
 io::ParticleFrameView frame_view(const Simulation& s) {
@@ -441,18 +499,20 @@ int run_pour(const PourOptions& options) {
         io::write_file_atomic(directory / "config.toml", to_toml(config));
         if (!resumed) {
             try {
-                simulation.insert_particles(config);
+                simulation.insert_particles(insertion_settings(config));
             } catch (const SetupError& e) {
+                // The config asks for more particles than random insertion can place in its
+                // box: an input error, as a time step that the config cannot have.
                 log.line(std::string("cylpack pour: ") + e.what());
-                return 1;
+                return exit_input_error;
             }
         }
-        log.line(
-            format("%s %zu particles; %d threads; until settled (%s), run.max_time = %.6g s "
-                   "or run.max_steps = %lld",
-                   resumed ? "restored" : "inserted", simulation.size(), simulation.thread_count(),
-                   simulation.settling_criterion().c_str(), config.run.max_time,
-                   static_cast<long long>(config.run.max_steps)));
+        log.line(format(
+            "%s %zu particles; %d thread%s; until settled (%s), run.max_time = %.6g s "
+            "or run.max_steps = %lld",
+            resumed ? "restored" : "inserted", simulation.size(), simulation.thread_count(),
+            simulation.thread_count() == 1 ? "" : "s", simulation.settling_criterion().c_str(),
+            config.run.max_time, static_cast<long long>(config.run.max_steps)));
 
         // VTK frames every output.frame_interval of simulated time, in whole steps. The config's
         // validation admits only the encodings that parse_vtk_encoding knows.
@@ -519,6 +579,7 @@ int run_pour(const PourOptions& options) {
                 io::Checkpoint{config_text, description.earlier_wall_time + session, s.state()});
         };
         auto last_refresh = start;
+        SettleHistory settle_history(simulation.settings());
         const double percent = 0.01 * config.run.max_time;
         double next_percent = percent * (std::floor(simulation.time() / percent) + 1.0);
         const auto after_step = [&](const Simulation& s) {
@@ -528,16 +589,22 @@ int run_pour(const PourOptions& options) {
             const auto now = std::chrono::steady_clock::now();
             const double wall = std::chrono::duration<double>(now - start).count();
             const std::int64_t steps_this_session = s.step_count() - description.resumed_at_step;
+            settle_history.add(s);
+            settle_history.add_rate(wall, steps_this_session);
             if (log.terminal() && now - last_refresh > std::chrono::milliseconds(500)) {
                 last_refresh = now;
-                log.transient(progress_line(s, wall, steps_this_session));
+                log.transient(progress_line(s, wall, steps_this_session, settle_history.estimate(),
+                                            settle_history.rate(wall, steps_this_session)));
             }
             if (s.time() >= next_percent) {
                 next_percent += percent;
+                const std::string line =
+                    progress_line(s, wall, steps_this_session, settle_history.estimate(),
+                                  settle_history.rate(wall, steps_this_session));
                 if (log.terminal())
-                    log.file_only(progress_line(s, wall, steps_this_session));
+                    log.file_only(line);
                 else
-                    log.line(progress_line(s, wall, steps_this_session));
+                    log.line(line);
             }
         };
 
@@ -556,7 +623,7 @@ int run_pour(const PourOptions& options) {
             summary.pair_contacts = simulation.progress().pair_contacts;
             summary.wall_contacts = simulation.progress().wall_contacts;
             log.line(std::string("cylpack pour: run stopped: ") + e.what());
-            status = 3;
+            status = exit_run_failed;
             const std::filesystem::path at_error = directory / "checkpoint_at_error.bin";
             write_checkpoint(simulation, at_error);
             // checkpoint.bin is there only once a periodic checkpoint has been written.
@@ -624,8 +691,12 @@ int run_pour(const PourOptions& options) {
         std::ofstream(directory / "log.txt", std::ios::app) << message << "\n";
         return exit_run_failed;
     } catch (const std::exception& e) {
-        std::cerr << "cylpack pour: " << e.what() << "\n";
-        return 1;
+        // A file of the run that cannot be written (a checkpoint on a full disk, say): the log
+        // of the run says so too, as for an out-of-memory stop above.
+        const std::string message = std::string("cylpack pour: ") + e.what();
+        std::cerr << message << "\n";
+        std::ofstream(directory / "log.txt", std::ios::app) << message << "\n";
+        return exit_run_failed;
     }
 }
 

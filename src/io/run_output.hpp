@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "io/atomic_file.hpp"
+#include "io/simulation_config.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace cylpack::io {
@@ -19,11 +21,6 @@ inline constexpr std::string_view contacts_header =
     "i,j,partner,scenario,overlap,nx,ny,nz,px,py,pz,fn,ftx,fty,ftz,wall";
 // A wall row of contacts.csv has j = wall_id, -1, as in the VTK frames, partner `wall`, and the
 // wall's name (Simulation::container().names: floor, x0, x1, y0, y1) in the `wall` column.
-
-// Writes text to path through "<path>.tmp" and a rename, so a reader never sees half a file.
-// Throws std::runtime_error naming the file and the system's reason (e.g. "No space left on
-// device"); a failed write removes the .tmp and leaves path as it was.
-void write_file_atomic(const std::filesystem::path& path, std::string_view text);
 
 // One row per particle in id order; state numbers as %.17g (exact round trip); w is the world
 // angular velocity, rad/s.
