@@ -879,6 +879,18 @@ ContactGeometry Simulation::wall_geometry(std::size_t particle, std::size_t wall
     return c ? c->geometry : ContactGeometry{};
 }
 
+Scenario Simulation::scenario_of(const PairContact& c) const {
+    const Vec3 x_i = position_[c.i];
+    const Vec3 x_j = x_i + settings_.box.minimum_image(position_[c.j] - x_i);
+    SeparationHint hint;
+    const ContactGeometry exact = collide_with_axes(
+        Cylinder{radius_[c.i], length_[c.i]}, x_i, normalized(axis(Pose{x_i, orientation_[c.i]})),
+        Cylinder{radius_[c.j], length_[c.j]}, x_j, normalized(axis(Pose{x_j, orientation_[c.j]})),
+        hint, false);
+    // A smoothed contact can outlast the exact one by rounding as the bodies part.
+    return exact.touching ? exact.scenario : c.geometry.scenario;
+}
+
 Progress Simulation::progress() const {
     Progress p;
     p.step = step_count_;

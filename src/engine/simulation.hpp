@@ -315,6 +315,10 @@ class Simulation {
     // Touching pairs sorted by (i, j), and touching wall contacts sorted by (particle, wall,
     // feature).
     const std::vector<PairContact>& pair_contacts() const { return contacts_; }
+    // The scenario label of a pair contact at the present poses: collide()'s. A contact solved by
+    // the warm start (SimulationSettings::warm_start) carries the label of its last full search,
+    // which the poses may have moved past; outputs take this one.
+    Scenario scenario_of(const PairContact& contact) const;
     const std::vector<WallContact>& wall_contacts() const { return wall_contacts_; }
     // The container's walls and their names (contacts.csv's `wall` column), by wall index.
     const Container& container() const { return container_; }

@@ -54,11 +54,11 @@ std::string contacts_csv(const Simulation& s) {
     std::string out(contacts_header);
     out += '\n';
     const auto row = [&out](std::int64_t i, std::int64_t j, std::string_view wall,
-                            const ContactGeometry& g, const ContactForce& f) {
+                            const ContactGeometry& g, Scenario scenario, const ContactForce& f) {
         out += std::to_string(i) + ',' + std::to_string(j) + ',';
         out += wall.empty() ? "particle" : "wall";
         out += ',';
-        out += scenario_name(g.scenario);
+        out += scenario_name(scenario);
         append_numbers(out, {g.overlap, g.normal.x, g.normal.y, g.normal.z, g.point.x, g.point.y,
                              g.point.z, f.normal_force, f.tangential_force.x, f.tangential_force.y,
                              f.tangential_force.z});
@@ -67,10 +67,11 @@ std::string contacts_csv(const Simulation& s) {
         out += '\n';
     };
     for (const PairContact& c : s.pair_contacts()) {
-        row(s.ids()[c.i], s.ids()[c.j], "", c.geometry, c.force);
+        row(s.ids()[c.i], s.ids()[c.j], "", c.geometry, s.scenario_of(c), c.force);
     }
     for (const WallContact& c : s.wall_contacts()) {
-        row(s.ids()[c.particle], wall_id, s.container().names[c.wall], c.geometry, c.force);
+        row(s.ids()[c.particle], wall_id, s.container().names[c.wall], c.geometry,
+            c.geometry.scenario, c.force);
     }
     return out;
 }
@@ -82,7 +83,7 @@ void write_contact_frame(const std::filesystem::path& path, const Simulation& s,
     std::vector<double> normal_force, overlap;
     std::vector<Scenario> scenario;
     const auto add = [&](std::size_t i, std::int64_t j, Vec3 to, const ContactGeometry& g,
-                         const ContactForce& f) {
+                         Scenario label, const ContactForce& f) {
         id_i.push_back(s.ids()[i]);
         id_j.push_back(j);
         start.push_back(s.positions()[i]);
@@ -90,15 +91,15 @@ void write_contact_frame(const std::filesystem::path& path, const Simulation& s,
         normal_force.push_back(f.normal_force);
         tangential.push_back(f.tangential_force);
         overlap.push_back(g.overlap);
-        scenario.push_back(g.scenario);
+        scenario.push_back(label);
     };
     const PeriodicBox& box = s.settings().box;
     for (const PairContact& c : s.pair_contacts()) {
         const Vec3 d = box.minimum_image(s.positions()[c.j] - s.positions()[c.i]);
-        add(c.i, s.ids()[c.j], s.positions()[c.i] + d, c.geometry, c.force);
+        add(c.i, s.ids()[c.j], s.positions()[c.i] + d, c.geometry, s.scenario_of(c), c.force);
     }
     for (const WallContact& c : s.wall_contacts())
-        add(c.particle, wall_id, c.geometry.point, c.geometry, c.force);
+        add(c.particle, wall_id, c.geometry.point, c.geometry, c.geometry.scenario, c.force);
     ContactFrameView view;
     view.id_i = id_i;
     view.id_j = id_j;

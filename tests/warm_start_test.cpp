@@ -1,0 +1,182 @@
+// The warm start of the energy-consistent contact (warm_smoothed_contact,
+// contact/smoothed_contact.hpp) against the full search of the same contact at the same poses
+// (smoothed_collide_with_axes, itself checked against independent references in
+// smoothed_contact_test.cpp and the narrow-phase reference tests): on pairs of every family moved
+// step by step, and on a pour through the engine. Where the warm start accepts, it must give the
+// full search's fixed point to the solver's tolerance; where its certificate cannot hold, it must
+// decline.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "contact/smoothed_contact.hpp"
+#include "engine/simulation.hpp"
+#include "io/config.hpp"
+#include "io/simulation_config.hpp"
+#include "support/pair_families.hpp"
+
+namespace cylpack {
+namespace {
+
+using testing::all_pair_families;
+using testing::family_name;
+using testing::generate_pairs;
+
+// The bound on the change of one body's support extents between two poses (warm_smoothed_contact).
+double motion_of(const Cylinder& c, Vec3 x0, Vec3 a0, Vec3 x1, Vec3 a1) {
+    return norm(x1 - x0) + bounding_radius(c) * norm(a1 - a0);
+}
+
+struct Agreement {
+    int touching_steps = 0, accepted = 0;
+};
+
+// Expects the warm result to equal the full one, within the solver's tolerance.
+void expect_same_contact(const ContactGeometry& warm, const ContactGeometry& full, double size,
+                         const std::string& where) {
+    ASSERT_TRUE(full.touching) << where
+                               << ": the warm start accepted a pair the full search "
+                                  "finds apart";
+    EXPECT_NEAR(warm.overlap, full.overlap, 1e-9 * full.overlap + 1e-14 * size) << where;
+    EXPECT_LE(std::acos(std::fmin(1.0, dot(warm.normal, full.normal))), 1e-6) << where;
+    EXPECT_LE(norm(warm.point - full.point), 1e-6 * size) << where;
+    EXPECT_NEAR(warm.force_factor, full.force_factor, 1e-6) << where;
+}
+
+TEST(WarmStart, AgreesWithTheFullSearchOnMovingPairsOfEveryFamily) {
+    Agreement total;
+    for (const auto family : all_pair_families) {
+        Agreement in_family;
+        for (const testing::GeneratedPair& g : generate_pairs(family, 40, 7)) {
+            const Cylinder ci = g.pair.cylinder_i, cj = g.pair.cylinder_j;
+            const double size = ci.radius + cj.radius + ci.length + cj.length;
+            std::mt19937_64 rng(g.index + 101);
+            std::normal_distribution<double> normal;
+            const Vec3 drift = normalized(Vec3{normal(rng), normal(rng), normal(rng)});
+            const Vec3 spin = normalized(Vec3{normal(rng), normal(rng), normal(rng)});
+            // Per step, j moves by 1 % of the pair's overlap and turns by 1e-5 rad: a pair in
+            // a forming bed (some steps the certificate holds, some it does not).
+            const double step = 0.01 * g.shift, turn = 1e-5;
+            Vec3 xj = g.pair.pose_j.position;
+            Quat qj = g.pair.pose_j.orientation;
+            const Vec3 xi = g.pair.pose_i.position;
+            const Vec3 ai = normalized(axis(g.pair.pose_i));
+            ContactGeometry last;
+            WarmStart warm;
+            Vec3 last_xj = xj, last_aj = normalized(axis(Pose{xj, qj}));
+            for (int k = 0; k < 30; ++k) {
+                xj = xj + step * drift;
+                qj = normalized(quat_from_axis_angle(spin, turn) * qj);
+                const Vec3 aj = normalized(axis(Pose{xj, qj}));
+                const double motion = motion_of(cj, last_xj, last_aj, xj, aj);
+                SeparationHint cold;
+                WarmStart full_warm;
+                const ContactGeometry full =
+                    smoothed_collide_with_axes(ci, xi, ai, cj, xj, aj, cold, 1.0, &full_warm);
+                ContactGeometry result;
+                const bool accepted =
+                    last.touching &&
+                    warm_smoothed_contact(ci, xi, ai, cj, xj, aj, last, warm, motion, 1.0, result);
+                if (accepted) {
+                    expect_same_contact(result, full, size,
+                                        std::string(family_name(family)) + " pair " +
+                                            std::to_string(g.index) + " step " + std::to_string(k));
+                    ++in_family.accepted;
+                } else {
+                    result = full;
+                    warm = full_warm;
+                }
+                in_family.touching_steps += full.touching ? 1 : 0;
+                last = result;
+                last_xj = xj;
+                last_aj = aj;
+            }
+        }
+        total.touching_steps += in_family.touching_steps;
+        total.accepted += in_family.accepted;
+    }
+    // The certificate holds for a good part of the steps (else the warm start would be untested).
+    EXPECT_GT(total.accepted, total.touching_steps / 4)
+        << total.accepted << " of " << total.touching_steps;
+}
+
+TEST(WarmStart, DeclinesWhereTheMotionUsesUpTheCertificate) {
+    // Pairs of random and rim-on-rim poses at rest: the full search's certificate is collide's
+    // level (twice the exact depth for kappa = 1, smoothed_collide_with_axes); a motion bound that
+    // reaches from the contact's depth to it leaves nothing to prove with, one of a tenth of that
+    // leaves room.
+    int checked = 0;
+    std::vector<testing::GeneratedPair> pairs = generate_pairs(testing::PairFamily::generic, 60, 3);
+    for (const auto& g : generate_pairs(testing::PairFamily::edge_on_edge, 60, 3))
+        pairs.push_back(g);
+    for (const testing::GeneratedPair& g : pairs) {
+        const Cylinder ci = g.pair.cylinder_i, cj = g.pair.cylinder_j;
+        const Vec3 xi = g.pair.pose_i.position, xj = g.pair.pose_j.position;
+        const Vec3 ai = normalized(axis(g.pair.pose_i)), aj = normalized(axis(g.pair.pose_j));
+        SeparationHint hint;
+        WarmStart warm;
+        const ContactGeometry full =
+            smoothed_collide_with_axes(ci, xi, ai, cj, xj, aj, hint, 1.0, &warm);
+        if (!full.touching || !(warm.level > full.overlap)) continue;
+        const double room = warm.level - full.overlap;
+        ContactGeometry result;
+        WarmStart used = warm;
+        EXPECT_FALSE(
+            warm_smoothed_contact(ci, xi, ai, cj, xj, aj, full, used, 1.01 * room, 1.0, result));
+        EXPECT_EQ(used.level, warm.level);  // declined: left as it was
+        ASSERT_TRUE(
+            warm_smoothed_contact(ci, xi, ai, cj, xj, aj, full, used, 0.1 * room, 1.0, result));
+        EXPECT_DOUBLE_EQ(used.level, warm.level - 0.1 * room);
+        expect_same_contact(result, full, ci.radius + cj.radius + ci.length + cj.length,
+                            std::string(family_name(g.family)) + " " + std::to_string(g.index));
+        WarmStart none;  // a full search that found another basin leaves no certificate
+        EXPECT_FALSE(warm_smoothed_contact(ci, xi, ai, cj, xj, aj, full, none, 0.0, 1.0, result));
+        ++checked;
+    }
+    EXPECT_GT(checked, 10);
+}
+
+TEST(WarmStart, EveryContactOfAPourIsTheFullSearchsAtItsPoses) {
+    // 150 cylinders of L/D 1 poured into a 50 mm box from 0.25 m: while the bed forms, after each
+    // step every pair contact the engine holds (most of them warm-started) equals the full search
+    // at the poses of that step, and contacts.csv's label is collide's there.
+    Config config;
+    config.particles.count = 150;
+    config.box.width_x = 0.05;
+    config.box.width_y = 0.05;
+    config.box.height = 0.25;
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.threads = 2;
+    Simulation s(settings);
+    s.insert_particles(insertion_settings(config));
+    while (s.time() < 0.3) s.step();
+    s.reset_timings();
+    int compared = 0;
+    for (int k = 0; k < 40; ++k) {
+        s.step();
+        for (const PairContact& c : s.pair_contacts()) {
+            const Vec3 x_i = s.positions()[c.i];
+            const Vec3 x_j = x_i + settings.box.minimum_image(s.positions()[c.j] - x_i);
+            const Cylinder ci{s.radii()[c.i], s.lengths()[c.i]};
+            const Cylinder cj{s.radii()[c.j], s.lengths()[c.j]};
+            const Vec3 a_i = normalized(axis(Pose{x_i, s.orientations()[c.i]}));
+            const Vec3 a_j = normalized(axis(Pose{x_j, s.orientations()[c.j]}));
+            SeparationHint cold;
+            const ContactGeometry full =
+                smoothed_collide_with_axes(ci, x_i, a_i, cj, x_j, a_j, cold, 1.0);
+            expect_same_contact(c.geometry, full, ci.radius + cj.radius + ci.length + cj.length,
+                                "step " + std::to_string(k) + " pair " + std::to_string(c.i) + "-" +
+                                    std::to_string(c.j));
+            EXPECT_EQ(s.scenario_of(c), full.scenario);
+            ++compared;
+        }
+    }
+    EXPECT_GT(compared, 1000);
+    EXPECT_GT(s.timings().warm_starts, s.timings().touching_pairs / 4)
+        << s.timings().warm_starts << " of " << s.timings().touching_pairs;
+}
+
+}  // namespace
+}  // namespace cylpack
