@@ -165,9 +165,10 @@ double pour_drift(double aspect_ratio, int seed, double time_step) {
 }
 
 // Before the energy-consistent contact this pour gained 42 % (L/D 1) and 49 % (L/D 0.25) of its
-// potential energy by 0.35 s. Now it stays within 1.5 % at the automatic step for every seed
-// and within 0.5 % at half of it (measured here 0.26 / 0.17 / 0.79 % and 0.31 / 0.22 / 0.02 % at
-// L/D 1). It does not fall 4-fold with the step as single collisions do
+// potential energy by 0.35 s. Now it stays within 1 % at the automatic step for every seed and
+// within 0.35 % at half of it (|drift| measured here, seeds 21 / 22 / 23: 0.60 / 0.06 / 0.34 % and
+// 0.22 / 0.004 / 0.16 % at L/D 1; 0.22 / 0.08 / 0.07 % and 0.05 / 0.06 / 0.02 % at L/D 0.25).
+// It does not fall 4-fold with the step as single collisions do
 // (SingleCollisionsErrIsSecondOrderInTheStep): where the minimiser moves between two minima of
 // the directional overlap the potential is continuous but has a concave kink, which velocity
 // Verlet crosses with an O(dt) error of either sign, and a pour crosses many
@@ -176,9 +177,9 @@ TEST(EnergyConservation, UndampedPoursKeepTheirEnergy) {
     for (const double aspect_ratio : {1.0, 0.25}) {
         const double dt = choose_time_step(pour_config(aspect_ratio, 21, 0.0)).time_step;
         for (int k = 0; k < 3; ++k) {
-            EXPECT_LT(std::fabs(pour_drift(aspect_ratio, 21 + k, dt)), 1.5)
+            EXPECT_LT(std::fabs(pour_drift(aspect_ratio, 21 + k, dt)), 1.0)
                 << "L/D " << aspect_ratio << " seed " << 21 + k;
-            EXPECT_LT(std::fabs(pour_drift(aspect_ratio, 21 + k, 0.5 * dt)), 0.5)
+            EXPECT_LT(std::fabs(pour_drift(aspect_ratio, 21 + k, 0.5 * dt)), 0.35)
                 << "L/D " << aspect_ratio << " seed " << 21 + k;
         }
     }
