@@ -2,6 +2,8 @@
 // (material.flat_smoothing = 1): undamped, frictionless collisions and pours keep kinetic
 // (translation and rotation with the full inertia) + gravity + Hertz elastic energy to the
 // integrator's O(dt^2); damped beds of every shape family come to rest.
+#include "support/energy.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,25 +22,7 @@
 namespace cylpack {
 namespace {
 
-// Elastic energy of the Hertz law (eq. 3) with its force factor: the force is c F(D) = dU/dx with
-// U = (8/15) E* sqrt(R*) D^(5/2) of the contact depth D, so U is that of D whatever c is.
-double total_energy(const Simulation& s) {
-    const double e_star = effective_youngs_modulus(s.settings().material);
-    const auto hertz = [&](double r, double d) {
-        return (8.0 / 15.0) * e_star * std::sqrt(r) * d * d * std::sqrt(d);
-    };
-    double energy = 0.0;
-    for (std::size_t p = 0; p < s.size(); ++p) {
-        energy += 0.5 * s.inertias()[p].mass * dot(s.velocities()[p], s.velocities()[p]) +
-                  0.5 * dot(s.angular_velocities()[p], s.angular_momenta()[p]) -
-                  s.inertias()[p].mass * dot(s.settings().gravity, s.positions()[p]);
-    }
-    for (const WallContact& c : s.wall_contacts())
-        energy += hertz(s.radii()[c.particle], c.geometry.overlap);
-    for (const PairContact& c : s.pair_contacts())
-        energy += hertz(effective_radius(s.radii()[c.i], s.radii()[c.j]), c.geometry.overlap);
-    return energy;
-}
+using testing::total_energy;
 
 Material conservative_material() {
     return {1e7, 0.3, 2500, 0.0, 0.0, 0.0, 0.0};

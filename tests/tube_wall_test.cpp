@@ -15,11 +15,14 @@
 #include "io/config.hpp"
 #include "io/run_output.hpp"
 #include "io/simulation_config.hpp"
+#include "support/energy.hpp"
 #include "support/resting_depth.hpp"
 #include "walls/wall.hpp"
 
 namespace cylpack {
 namespace {
+
+using testing::total_energy;
 
 constexpr double pi = std::numbers::pi;
 
@@ -425,22 +428,6 @@ TEST(TubePour, ResumeThroughACheckpointIsBitIdentical) {
 // 0.014 % over 337). Before the saddle term (walls/tube_wall.hpp), with one contact at each rim's
 // deepest point, the episodes where that point changed ends erred by up to 0.8 % whatever the
 // step, and the drift reached 4.5 %.
-double total_energy(const Simulation& s) {
-    const double e_star = effective_youngs_modulus(s.settings().material);
-    double energy = 0.0;
-    for (std::size_t p = 0; p < s.size(); ++p) {
-        energy += 0.5 * s.inertias()[p].mass * dot(s.velocities()[p], s.velocities()[p]) +
-                  0.5 * dot(s.angular_velocities()[p], s.angular_momenta()[p]) -
-                  s.inertias()[p].mass * dot(s.settings().gravity, s.positions()[p]);
-    }
-    for (const WallContact& c : s.wall_contacts()) {
-        const double d = c.geometry.overlap, saddle = c.saddle_overlap;
-        energy += (8.0 / 15.0) * e_star * std::sqrt(s.radii()[c.particle]) *
-                  (d * d * std::sqrt(d) - saddle * saddle * std::sqrt(saddle));
-    }
-    return energy;
-}
-
 struct BounceError {
     double drift = 0.0;        // |E(1 s) - E(0)|, % of the potential energy above the floor
     double episode_sum = 0.0;  // sum over contact episodes of |their change of E|, same unit
@@ -449,29 +436,9 @@ struct BounceError {
 };
 
 BounceError tube_bounce(int seed, double time_step) {
-    Config config;
-    config.container.shape = "tube";
-    config.particles.count = 1;
-    config.box.width_x = config.box.width_y = 0.03;
-    config.box.height = 0.1;
-    config.material.normal_damping = config.material.tangential_damping = 0.0;
-    config.material.sliding_friction = config.material.rolling_friction = 0.0;
-    config.material.flat_smoothing = 1.0;
-    config.settling.local_damping = 0.0;
-    config.run.threads = 1;
-    config.run.time_step = time_step;
-    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
-    settings.kinetic_energy_threshold = 0.0;
-    Simulation s(settings);
-    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const Vec3 turn = normalized(Vec3{u(rng), u(rng), u(rng)});
-    const Quat orientation = quat_from_axis_angle(turn, pi * u(rng));
-    const double angle = pi * u(rng);
-    const Vec3 spin{10.0 * u(rng), 10.0 * u(rng), 10.0 * u(rng)};
-    s.add_particle(particle_shape(config.particles), {{0.015, 0.015, 0.05}, orientation},
-                   {std::cos(angle), std::sin(angle), 0.0}, spin);
-    s.compute_forces();
+    const std::unique_ptr<Simulation> thrown =
+        testing::thrown_cylinder(testing::thrown_cylinder_config("tube", time_step), seed);
+    Simulation& s = *thrown;
     const double potential = s.inertias()[0].mass * 9.81 * s.positions()[0].z;
     const double start = total_energy(s);
     BounceError result;

@@ -15,11 +15,14 @@
 #include "io/config.hpp"
 #include "io/run_output.hpp"
 #include "io/simulation_config.hpp"
+#include "support/energy.hpp"
 #include "support/resting_depth.hpp"
 #include "walls/container.hpp"
 
 namespace cylpack {
 namespace {
+
+using testing::total_energy;
 
 constexpr double pi = std::numbers::pi;
 
@@ -321,57 +324,15 @@ TEST(ClosedBoxPour, RestoreRefusesAWallContactOfAnUnknownWall) {
 }
 
 // ---- Energy in a closed box -----------------------------------------------------------------
-// Kinetic (translation and rotation) + gravity + the Hertz energy of every contact's depth, as
-// tests/energy_test.cpp counts it (the force factor makes c F(D) the gradient of U(D)).
-double total_energy(const Simulation& s) {
-    const double e_star = effective_youngs_modulus(s.settings().material);
-    const auto hertz = [&](double r, double d) {
-        return (8.0 / 15.0) * e_star * std::sqrt(r) * d * d * std::sqrt(d);
-    };
-    double energy = 0.0;
-    for (std::size_t p = 0; p < s.size(); ++p) {
-        energy += 0.5 * s.inertias()[p].mass * dot(s.velocities()[p], s.velocities()[p]) +
-                  0.5 * dot(s.angular_velocities()[p], s.angular_momenta()[p]) -
-                  s.inertias()[p].mass * dot(s.settings().gravity, s.positions()[p]);
-    }
-    for (const WallContact& c : s.wall_contacts())
-        energy += hertz(s.radii()[c.particle], c.geometry.overlap) -
-                  hertz(s.radii()[c.particle], c.saddle_overlap);
-    for (const PairContact& c : s.pair_contacts())
-        energy += hertz(effective_radius(s.radii()[c.i], s.radii()[c.j]), c.geometry.overlap);
-    return energy;
-}
-
 // energy_test.cpp's bouncing cylinder (one L/D = 1 cylinder, undamped and frictionless, energy-
 // consistent contact, 1 s) in a closed box 30 mm wide, thrown sideways at 1 m/s so that it hits
 // the side walls as well as the floor: the same bounds, the drift below 1.5 % of the starting
 // potential energy above the floor for every seed, and falling more than 3-fold in the median
 // at half the step.
 double closed_box_bounce_drift(int seed, double time_step, std::size_t& side_steps) {
-    Config config;
-    config.container.shape = "box";
-    config.particles.count = 1;
-    config.box.width_x = config.box.width_y = 0.03;
-    config.box.height = 0.1;
-    config.material.normal_damping = config.material.tangential_damping = 0.0;
-    config.material.sliding_friction = config.material.rolling_friction = 0.0;
-    config.material.flat_smoothing = 1.0;
-    config.settling.local_damping = 0.0;
-    config.run.threads = 1;
-    config.run.time_step = time_step;
-    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
-    settings.kinetic_energy_threshold = 0.0;
-    Simulation thrown(settings);
-    // A random orientation and spin, and a sideways throw at an angle that differs with the seed.
-    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const Vec3 turn = normalized(Vec3{u(rng), u(rng), u(rng)});
-    const Quat orientation = quat_from_axis_angle(turn, pi * u(rng));
-    const double angle = pi * u(rng);
-    const Vec3 spin{10.0 * u(rng), 10.0 * u(rng), 10.0 * u(rng)};
-    thrown.add_particle(particle_shape(config.particles), {{0.015, 0.015, 0.05}, orientation},
-                        {std::cos(angle), std::sin(angle), 0.0}, spin);
-    thrown.compute_forces();
+    const std::unique_ptr<Simulation> made =
+        testing::thrown_cylinder(testing::thrown_cylinder_config("box", time_step), seed);
+    Simulation& thrown = *made;
     double potential = 0.0;
     for (std::size_t p = 0; p < thrown.size(); ++p)
         potential += thrown.inertias()[p].mass * 9.81 * thrown.positions()[p].z;
