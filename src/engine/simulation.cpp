@@ -381,6 +381,7 @@ void Simulation::compute_forces() {
                 out.i = pair.i;
                 out.j = pair.j;
                 out.geometry = geometry;
+                if (smoothing <= 0.0) out.warm = WarmStart{};  // the exact contact keeps none
                 ++packed;
             }
             if (!use_hints) hint = SeparationHint{};
