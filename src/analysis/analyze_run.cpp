@@ -14,6 +14,7 @@
 #include "io/csv.hpp"
 #include "io/run_output.hpp"
 #include "model/gravity.hpp"
+#include "walls/container.hpp"
 
 namespace cylpack::analysis {
 namespace {
@@ -145,21 +146,69 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) 
     a.equivalent_diameter = config.particles.equivalent_diameter;
     a.diameter = 2.0 * shape.radius;
     a.length = shape.length;
-    a.widths = {config.box.width_x, config.box.width_y};
+    const std::optional<ContainerShape> container_shape =
+        container_shape_from_name(config.container.shape);
+    if (!container_shape)
+        throw std::invalid_argument("analysis: unknown container shape '" + config.container.shape +
+                                    "'");
+    const bool periodic = container_is_periodic(*container_shape);
+    a.widths = {config.box.width_x, config.box.width_y, periodic, periodic};
     const double d_p = a.equivalent_diameter;
+    ContainerAnalysis& box = a.container;
+    box.shape = config.container.shape;
+    box.periodic = periodic;
+    box.cross_section_area = a.widths.area();
+    box.equal_volume_sphere_diameter = equivalent_sphere_diameter(shape);
+    if (*container_shape == ContainerShape::tube) {
+        box.tube_diameter = config.container.tube_diameter(config.box);
+        // The tube's axis through the box's centre, as make_container places it.
+        box.axis_x = 0.5 * config.box.width_x;
+        box.axis_y = 0.5 * config.box.width_y;
+        box.cross_section_area = 0.25 * std::numbers::pi * box.tube_diameter * box.tube_diameter;
+        box.tube_to_particle_ratio = box.tube_diameter / box.equal_volume_sphere_diameter;
+    }
 
     // Packing density and the slab every slab measure below shares.
     PackingDensityOptions density_options;
     density_options.equivalent_diameter = d_p;
     density_options.slab_bottom = options.slab_bottom;
     density_options.slab_top = options.slab_top;
+    density_options.cross_section_area = box.cross_section_area;
     a.packing = packing_density(p.shapes, p.poses, a.widths.x, a.widths.y, density_options);
     a.slab = {a.packing.slab_bottom, a.packing.slab_top};
     DensityProfileOptions profile_options;
     profile_options.equivalent_diameter = d_p;
+    profile_options.cross_section_area = box.cross_section_area;
     a.density_profile =
         cylpack::density_profile(p.shapes, p.poses, a.widths.x, a.widths.y, profile_options);
     a.porosity_sphericity = porosity_sphericity_point(shape, a.packing);
+
+    // The packed-bed measures: bulk porosity over the slab (the packing density's, with the
+    // container's cross-section), the profile against the distance to the wall, and the particles
+    // on the side wall.
+    box.bulk_porosity = a.packing.porosity;
+    box.bulk_band = {a.slab.z_low, a.slab.z_high};
+    ProfileOptions wall_profile_options;
+    wall_profile_options.bin_width =
+        options.wall_profile_bin_over_dpe * box.equal_volume_sphere_diameter;
+    if (*container_shape == ContainerShape::tube)
+        box.wall_profile =
+            radial_porosity_profile(p.shapes, p.poses, box.axis_x, box.axis_y,
+                                    0.5 * box.tube_diameter, box.bulk_band, wall_profile_options);
+    else if (*container_shape == ContainerShape::box)
+        box.wall_profile = wall_distance_porosity_profile(p.shapes, p.poses, a.widths.x, a.widths.y,
+                                                          box.bulk_band, wall_profile_options);
+    {
+        std::vector<char> on_wall(p.poses.size(), 0);
+        for (const ContactRecord& c : run.contacts)
+            if (c.j == wall_id && !c.wall.empty() && c.wall != "floor")
+                on_wall[static_cast<std::size_t>(c.i)] = 1;
+        box.particles_touching_wall =
+            static_cast<int>(std::count(on_wall.begin(), on_wall.end(), 1));
+        box.fraction_touching_wall =
+            p.poses.empty() ? 0.0
+                            : box.particles_touching_wall / static_cast<double>(p.poses.size());
+    }
 
     const double x = a.aspect_ratio;
     a.excluded_volume.spheroid_7a = spheroid_excluded_volume_ratio(x);
@@ -183,15 +232,16 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) 
     a.coordination = coordination_statistics(positions, run.contacts, a.slab);
     std::vector<double> gaps;
     for (int divisor : coordination_gap_divisors) gaps.push_back(d_p / divisor);
-    a.coordination_within_gap =
-        mean_coordination_within_gaps(p.shapes, p.poses, a.widths.x, a.widths.y, a.slab, gaps);
+    a.coordination_within_gap = mean_coordination_within_gaps(p.shapes, p.poses, a.widths.x,
+                                                              a.widths.y, a.slab, gaps, periodic);
     a.scenarios = scenario_fractions(run.contacts, a.slab);
 
     // RDF out to max(5 units, the longer dimension + 1 unit), within half the box width: the
-    // minimum image holds no further.
+    // minimum image holds no further (nor, in a closed container, do most shells stay inside).
     const double half_width = 0.5 * std::min(a.widths.x, a.widths.y);
     RdfOptions rdf_options = paper_rdf_options(
         d_p, a.diameter, a.length, rdf_reach_units(options.rdf_max_units, a.diameter, a.length));
+    rdf_options.cross_section_area = box.cross_section_area;
     rdf_options.r_max =
         capped_r_max(rdf_options.r_min, rdf_options.r_max, rdf_options.bin_width, half_width);
     a.rdf = radial_distribution(positions, a.widths, a.slab, rdf_options);
@@ -273,6 +323,39 @@ nlohmann::ordered_json analysis_json(const RunAnalysis& a) {
                     {"particles_in_slab", a.packing.particles_in_slab},
                     {"solid_volume_m3", a.packing.solid_volume},
                     {"box_area_m2", a.packing.box_area}};
+    {
+        const ContainerAnalysis& c = a.container;
+        const bool tube = c.shape == "tube";
+        Json container = {
+            {"shape", c.shape},
+            {"periodic_images", c.periodic},
+            {"diameter_m", tube ? Json(c.tube_diameter) : Json()},
+            {"axis_x_m", tube ? Json(c.axis_x) : Json()},
+            {"axis_y_m", tube ? Json(c.axis_y) : Json()},
+            {"cross_section_area_m2", c.cross_section_area},
+            {"equal_volume_sphere_diameter_m", c.equal_volume_sphere_diameter},
+            {"tube_to_particle_ratio", tube ? Json(c.tube_to_particle_ratio) : Json()},
+            {"bulk_porosity", c.bulk_porosity},
+            {"bulk_z_range_m", Json::array({c.bulk_band.z_low, c.bulk_band.z_high})},
+            {"particles_touching_wall", c.particles_touching_wall},
+            {"fraction_touching_wall", c.fraction_touching_wall},
+            {"wall_profile_file", tube ? Json("radial_porosity.csv")
+                                       : (c.shape == "box" ? Json("wall_porosity.csv") : Json())},
+            {"wall_profile_bin_m", c.wall_profile.empty() ? Json()
+                                                          : Json(c.wall_profile.front().high -
+                                                                 c.wall_profile.front().low)}};
+        container["touching_wall_rule"] =
+            "particles with a contacts.csv wall row on a side wall or the tube (not the floor), "
+            "over all particles";
+        if (!c.periodic)
+            container["closed_container_notes"] =
+                "no periodic images: pairs (RDF, stacks, coordination within gaps) are counted "
+                "only inside the container; packing density and bulk porosity use the "
+                "container's cross-section; the RDF's ideal shells are not corrected for the "
+                "walls, so g(r) is biased low where shells reach a wall; the excluded-volume "
+                "ratios are formulas of L/D alone and do not depend on the container";
+        j["container"] = container;
+    }
     j["sphericity"] = {{"sphericity", a.porosity_sphericity.sphericity},
                        {"porosity", a.porosity_sphericity.porosity}};
     Json ev = {{"spheroid_7a", a.excluded_volume.spheroid_7a},
@@ -364,6 +447,19 @@ std::vector<CurveFile> analysis_csv_files(const RunAnalysis& a) {
         for (const DensityBin& b : a.density_profile)
             rows.push_back({num(b.z_centre), num(b.density)});
         files.push_back({"density_profile.csv", csv_text({"z_m", "density"}, rows)});
+    }
+    if (!a.container.wall_profile.empty()) {
+        const bool tube = a.container.shape == "tube";
+        const double d_pe = a.container.equal_volume_sphere_diameter;
+        std::vector<std::vector<std::string>> rows;
+        for (const PorosityBin& b : a.container.wall_profile)
+            rows.push_back({num(b.centre), num(b.centre / d_pe), num(b.porosity)});
+        if (tube)
+            files.push_back(
+                {"radial_porosity.csv", csv_text({"r_m", "r_over_dpe", "porosity"}, rows)});
+        else
+            files.push_back({"wall_porosity.csv",
+                             csv_text({"distance_m", "distance_over_dpe", "porosity"}, rows)});
     }
     files.push_back({"rdf.csv", rdf_csv(a.rdf)});
     files.push_back({"rdf_local.csv", rdf_csv(a.rdf_local)});

@@ -14,6 +14,7 @@
 #include "analysis/packing_density.hpp"
 #include "analysis/rdf.hpp"
 #include "analysis/stacks.hpp"
+#include "analysis/wall_porosity.hpp"
 #include "io/run_reader.hpp"
 
 namespace cylpack::analysis {
@@ -45,6 +46,27 @@ struct AnalysisOptions {
     double bottom_layer_tolerance_over_dp = 0.05;
     double orientation_bin_degrees = 5.0;
     double force_profile_bin_over_dp = 1.0;
+    // Bin of the porosity profiles against the distance to the wall (radial_porosity.csv,
+    // wall_porosity.csv), in units of d_pe, the diameter of the sphere of equal volume.
+    double wall_profile_bin_over_dpe = 0.05;
+};
+
+// The container the run was poured into ([container] of config.toml) and its packed-bed
+// measures. A closed container (box, tube) has no periodic images; the tube's axis is the box's
+// centre line (walls/container.hpp).
+struct ContainerAnalysis {
+    std::string shape = "periodic_box";
+    bool periodic = true;
+    double tube_diameter = 0.0;                 // D_t, m; tube only
+    double axis_x = 0.0, axis_y = 0.0;          // the tube's axis, m; tube only
+    double cross_section_area = 0.0;            // m^2: W_x W_y, or pi D_t^2 / 4
+    double equal_volume_sphere_diameter = 0.0;  // d_pe = (6 V / pi)^(1/3), m
+    double tube_to_particle_ratio = 0.0;        // N_t = D_t / d_pe; tube only
+    double bulk_porosity = 0.0;                 // over the central band, whole cross-section
+    HeightBand bulk_band;                       // the packing density's slab
+    int particles_touching_wall = 0;            // with a contacts.csv row on a side wall or tube
+    double fraction_touching_wall = 0.0;        // of all particles
+    std::vector<PorosityBin> wall_profile;      // radial (tube) or wall distance (box); else empty
 };
 
 // The isotropic excluded-volume ratios V_ex / V_p at the run's L/D (eqs. 7a-c).
@@ -66,6 +88,7 @@ struct RunAnalysis {
     double diameter = 0.0, length = 0.0;  // D, L of the config's particle shape, m
     PeriodicWidths widths;
     Slab slab;
+    ContainerAnalysis container;
 
     PackingDensity packing;
     std::vector<DensityBin> density_profile;

@@ -112,11 +112,9 @@ ScenarioFractions scenario_fractions(std::span<const ContactRecord> contacts, Sl
     return f;
 }
 
-std::vector<std::optional<double>> mean_coordination_within_gaps(std::span<const Cylinder> shapes,
-                                                                 std::span<const Pose> poses,
-                                                                 double width_x, double width_y,
-                                                                 Slab slab,
-                                                                 std::span<const double> gaps) {
+std::vector<std::optional<double>> mean_coordination_within_gaps(
+    std::span<const Cylinder> shapes, std::span<const Pose> poses, double width_x, double width_y,
+    Slab slab, std::span<const double> gaps, bool periodic) {
     if (shapes.size() != poses.size())
         throw std::invalid_argument(
             "mean_coordination_within_gaps: " + std::to_string(shapes.size()) + " shapes for " +
@@ -136,7 +134,7 @@ std::vector<std::optional<double>> mean_coordination_within_gaps(std::span<const
         double largest_reach = 0.0;
         for (std::size_t k = 0; k < n; ++k)
             largest_reach = std::max(largest_reach, bounding_radius(grown(k, gaps[g])));
-        held[g] = 4.0 * largest_reach <= std::min(width_x, width_y);
+        held[g] = !periodic || 4.0 * largest_reach <= std::min(width_x, width_y);
         if (held[g]) largest_gap = std::max(largest_gap, gaps[g]);
     }
     std::vector<std::optional<double>> means(gaps.size());
@@ -153,6 +151,7 @@ std::vector<std::optional<double>> mean_coordination_within_gaps(std::span<const
     PeriodicBox box;
     box.low = {0.0, 0.0, 0.0};
     box.high = {width_x, width_y, top};
+    box.periodic_x = box.periodic_y = periodic;
     for (std::size_t k = 0; k < n; ++k) box.low.z = std::min(box.low.z, positions[k].z - reach[k]);
     NeighborGrid grid;
     grid.build(box, positions, reach, 0.0);

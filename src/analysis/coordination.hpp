@@ -63,12 +63,11 @@ ScenarioFractions scenario_fractions(std::span<const ContactRecord> contacts, Sl
 // box (widths); a gap whose grown bodies the box does not hold twice over (the neighbour grid's
 // condition, width >= 4 bounding radii; a box at the config's limit of two bounding diameters
 // holds none) gets no value rather than an ambiguous count. Mean over the particles whose centre
-// lies in the slab, as coordination_statistics. gap 0 counts what the narrow phase counts in the
-// packing as it stands. Throws std::invalid_argument for a negative gap or mismatched sizes.
-std::vector<std::optional<double>> mean_coordination_within_gaps(std::span<const Cylinder> shapes,
-                                                                 std::span<const Pose> poses,
-                                                                 double width_x, double width_y,
-                                                                 Slab slab,
-                                                                 std::span<const double> gaps);
+// lies in the slab, as coordination_statistics. periodic false (a closed box or a tube): no
+// images, every gap held, positions taken as they stand. gap 0 counts what the narrow phase counts
+// in the packing as it stands. Throws std::invalid_argument for a negative gap or mismatched sizes.
+std::vector<std::optional<double>> mean_coordination_within_gaps(
+    std::span<const Cylinder> shapes, std::span<const Pose> poses, double width_x, double width_y,
+    Slab slab, std::span<const double> gaps, bool periodic = true);
 
 }  // namespace cylpack::analysis

@@ -63,7 +63,7 @@ PackingDensity packing_density(std::span<const Cylinder> shapes, std::span<const
             " m to z = " + std::to_string(result.slab_top) + " m has no height (bed top " +
             std::to_string(result.bed_top) + " m, d_p " + std::to_string(d_p) + " m)");
     }
-    result.box_area = box_width_x * box_width_y;
+    result.box_area = options.cross_section_area.value_or(box_width_x * box_width_y);
 
     for (std::size_t k = 0; k < shapes.size(); ++k) {
         const double inside =
@@ -110,7 +110,8 @@ std::vector<DensityBin> density_profile(std::span<const Cylinder> shapes,
         }
     }
     std::vector<DensityBin> profile(bins);
-    const double bin_volume = box_width_x * box_width_y * width;
+    const double bin_volume =
+        options.cross_section_area.value_or(box_width_x * box_width_y) * width;
     for (std::size_t bin = 0; bin < bins; ++bin) {
         profile[bin].z_centre = bottom + (static_cast<double>(bin) + 0.5) * width;
         profile[bin].density = solid[bin] / bin_volume;

@@ -24,6 +24,9 @@ struct PackingDensityOptions {
     double equivalent_diameter = 0.0;
     std::optional<double> slab_bottom;  // default 2 d_p
     std::optional<double> slab_top;     // default H_max - 2 d_p
+    // m^2; default the box's W_x W_y. A tube's pi D_t^2 / 4: a closed container holds every
+    // particle whole, so the solid volume between two heights is again the sum of slab volumes.
+    std::optional<double> cross_section_area;
 };
 
 struct PackingDensity {
@@ -32,7 +35,7 @@ struct PackingDensity {
     double max_height = 0.0;            // H_max = bed_top - d_p, m
     double slab_bottom = 0.0;           // m
     double slab_top = 0.0;              // m
-    double box_area = 0.0;              // W_x W_y, m^2
+    double box_area = 0.0;              // W_x W_y (or the container's cross-section), m^2
     double solid_volume = 0.0;          // sum of the particles' volumes inside the slab, m^3
     double packing_density = 0.0;       // solid_volume / (box_area (slab_top - slab_bottom))
     double porosity = 0.0;              // 1 - packing_density
@@ -47,10 +50,11 @@ PackingDensity packing_density(std::span<const Cylinder> shapes, std::span<const
                                const PackingDensityOptions& options = {});
 
 struct DensityProfileOptions {
-    double equivalent_diameter = 0.0;  // d_p; 0 = as in PackingDensityOptions
-    double bin_width = 0.0;            // m; 0 = d_p / 4
-    std::optional<double> bottom;      // default 0 (the floor)
-    std::optional<double> top;         // default the highest point of any particle
+    double equivalent_diameter = 0.0;          // d_p; 0 = as in PackingDensityOptions
+    double bin_width = 0.0;                    // m; 0 = d_p / 4
+    std::optional<double> bottom;              // default 0 (the floor)
+    std::optional<double> top;                 // default the highest point of any particle
+    std::optional<double> cross_section_area;  // m^2; default W_x W_y (PackingDensityOptions)
 };
 
 // One bin of the profile: its mid-height (m) and the solid fraction inside it.

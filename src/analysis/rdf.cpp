@@ -54,7 +54,9 @@ RadialDistribution radial_distribution(std::span<const Vec3> positions, Periodic
     result.length_unit = options.length_unit;
     result.bin_width = options.bin_width / options.length_unit;
     const std::vector<int> in_slab = particles_in_slab(positions, slab);
-    result.density = static_cast<double>(in_slab.size()) / (widths.area() * slab.height());
+    const double area =
+        options.cross_section_area > 0.0 ? options.cross_section_area : widths.area();
+    result.density = static_cast<double>(in_slab.size()) / (area * slab.height());
 
     const bool clip = options.correction == ShellCorrection::clip_to_slab;
     std::vector<char> is_reference(positions.size(), 0);

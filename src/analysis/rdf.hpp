@@ -30,6 +30,9 @@ struct RdfOptions {
     double r_min = 0.0;
     double r_max = 0.0;
     ShellCorrection correction = ShellCorrection::clip_to_slab;
+    // m^2 of the container's cross-section for the mean density; 0 = the box's W_x W_y. A closed
+    // container's walls also cut the shells; that is not corrected (analysis.json says so).
+    double cross_section_area = 0.0;
 };
 
 // The paper's options: bin 0.02 d_p, r in units of min(D, L), out to r_max_in_units of it.

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace cylpack::analysis {
@@ -45,9 +46,13 @@ CellGrid build_cell_grid(std::span<const Vec3> positions, std::span<const int> s
     if (!(widths.x > 0.0) || !(widths.y > 0.0)) {
         throw std::invalid_argument("periodic widths must be positive");
     }
-    if (!(cutoff > 0.0) || cutoff > 0.5 * std::min(widths.x, widths.y)) {
-        throw std::invalid_argument("pair cutoff " + std::to_string(cutoff) +
-                                    " m must be positive and at most half the smallest box width");
+    const double periodic_limit =
+        0.5 * std::min(widths.periodic_x ? widths.x : std::numeric_limits<double>::infinity(),
+                       widths.periodic_y ? widths.y : std::numeric_limits<double>::infinity());
+    if (!(cutoff > 0.0) || cutoff > periodic_limit) {
+        throw std::invalid_argument(
+            "pair cutoff " + std::to_string(cutoff) +
+            " m must be positive and at most half the smallest periodic box width");
     }
     std::vector<int> all;
     if (subset.empty()) {
@@ -57,6 +62,12 @@ CellGrid build_cell_grid(std::span<const Vec3> positions, std::span<const int> s
     }
 
     CellGrid grid;
+    grid.periodic_x = widths.periodic_x;
+    grid.periodic_y = widths.periodic_y;
+    // A closed direction is not wrapped: a centre a rounding outside [0, width] lands in the
+    // edge cell (clamp_cell), and its displacement stays the plain difference.
+    const auto place_x = [&](double x) { return widths.periodic_x ? wrap(x, widths.x) : x; };
+    const auto place_y = [&](double y) { return widths.periodic_y ? wrap(y, widths.y) : y; };
     double z_min = 0.0, z_max = 0.0;
     if (!subset.empty()) {
         z_min = z_max = positions[subset.front()].z;
@@ -87,8 +98,8 @@ CellGrid build_cell_grid(std::span<const Vec3> positions, std::span<const int> s
     std::vector<std::int32_t> counts(static_cast<std::size_t>(cell_count) + 1, 0);
     for (int k : subset) {
         const Vec3& p = positions[k];
-        const int ix = clamp_cell(wrap(p.x, widths.x), grid.size_x, grid.cells_x);
-        const int iy = clamp_cell(wrap(p.y, widths.y), grid.size_y, grid.cells_y);
+        const int ix = clamp_cell(place_x(p.x), grid.size_x, grid.cells_x);
+        const int iy = clamp_cell(place_y(p.y), grid.size_y, grid.cells_y);
         const int iz = clamp_cell(p.z - z_min, grid.size_z, grid.cells_z);
         const int c = grid.cell_index(ix, iy, iz);
         grid.cell_of[k] = c;
@@ -105,7 +116,7 @@ CellGrid build_cell_grid(std::span<const Vec3> positions, std::span<const int> s
         const std::int32_t slot = fill[grid.cell_of[k]]++;
         grid.members[slot] = k;
         const Vec3& p = positions[k];
-        grid.member_positions[slot] = {wrap(p.x, widths.x), wrap(p.y, widths.y), p.z};
+        grid.member_positions[slot] = {place_x(p.x), place_y(p.y), p.z};
     }
     return grid;
 }
@@ -117,8 +128,10 @@ std::vector<int> neighbour_cells(const CellGrid& grid, int ix, int iy, int iz) {
         const int jz = iz + dz;
         if (jz < 0 || jz >= grid.cells_z) continue;
         for (int dy = -1; dy <= 1; ++dy) {
+            if (!grid.periodic_y && (iy + dy < 0 || iy + dy >= grid.cells_y)) continue;
             const int jy = (iy + dy + grid.cells_y) % grid.cells_y;
             for (int dx = -1; dx <= 1; ++dx) {
+                if (!grid.periodic_x && (ix + dx < 0 || ix + dx >= grid.cells_x)) continue;
                 const int jx = (ix + dx + grid.cells_x) % grid.cells_x;
                 cells.push_back(grid.cell_index(jx, jy, jz));
             }

@@ -3,7 +3,9 @@
 //
 // Conventions for every measure under src/analysis/ (coordination, rdf, orientation, stacks,
 // forces):
-//  - SI units, world frame; x and y are periodic with the box widths in PeriodicWidths, z is not.
+//  - SI units, world frame; x and y are periodic with the box widths in PeriodicWidths, z is not,
+//    unless PeriodicWidths says a direction is closed (the `box` and `tube` containers): then no
+//    pair is counted across it, and positions are taken as they stand in [0, width].
 //  - Particles are given as parallel spans indexed by particle id 0..N-1 (the id column of
 //    packing.csv is that row's index); a contact's i and j are such ids, j = wall_id for the floor.
 //  - Every measure is a pure function returning a plain struct of numbers and vectors whose field
@@ -37,11 +39,15 @@ struct Slab {
     double height() const { return z_high - z_low; }
 };
 
-// Periods of the box in x and y (m); both must be positive.
+// The box's widths in x and y (m), both positive, and whether each direction is periodic (the
+// paper's box) or closed by walls (a closed box or a tube: no periodic images).
 struct PeriodicWidths {
     double x = 0.0;
     double y = 0.0;
+    bool periodic_x = true;
+    bool periodic_y = true;
     double area() const { return x * y; }
+    bool closed() const { return !periodic_x || !periodic_y; }
 };
 
 // d minus the nearest multiple of width: the minimum-image separation along one periodic axis.
@@ -49,9 +55,10 @@ inline double minimum_image(double d, double width) {
     return d - width * std::nearbyint(d / width);
 }
 
-// Minimum-image displacement from a to b (x, y periodic, z not).
+// Minimum-image displacement from a to b (x, y where periodic, z never).
 inline Vec3 minimum_image_displacement(Vec3 a, Vec3 b, PeriodicWidths widths) {
-    return {minimum_image(b.x - a.x, widths.x), minimum_image(b.y - a.y, widths.y), b.z - a.z};
+    return {widths.periodic_x ? minimum_image(b.x - a.x, widths.x) : b.x - a.x,
+            widths.periodic_y ? minimum_image(b.y - a.y, widths.y) : b.y - a.y, b.z - a.z};
 }
 
 // Ids of the particles whose centre lies in the slab, ascending.
@@ -67,29 +74,33 @@ namespace detail {
 // (ix, iy, iz) and points within a cell by index, so the walk order is deterministic.
 struct CellGrid {
     int cells_x = 1, cells_y = 1, cells_z = 1;
+    bool periodic_x = true, periodic_y = true;
     double size_x = 0.0, size_y = 0.0, size_z = 0.0;
     double z_origin = 0.0;
     std::vector<std::int32_t> cell_start;  // cells + 1 offsets into members
     std::vector<std::int32_t> members;     // point indices grouped by cell
-    std::vector<Vec3> member_positions;    // their positions, x/y wrapped into [0, width)
+    std::vector<Vec3> member_positions;    // their positions, x/y wrapped into [0, width) where
+                                           // periodic, as given where closed
     std::vector<std::int32_t> cell_of;     // cell of each point (-1 for points not gridded)
     int cell_index(int ix, int iy, int iz) const { return (iz * cells_y + iy) * cells_x + ix; }
 };
 
 // Grids the points listed in `subset` (all points when subset is empty). Throws
-// std::invalid_argument when a width is not positive or cutoff exceeds half a width (the
-// minimum image would then miss images).
+// std::invalid_argument when a width is not positive or cutoff exceeds half a periodic width (the
+// minimum image would then miss images); a closed direction takes any cutoff.
 CellGrid build_cell_grid(std::span<const Vec3> positions, std::span<const int> subset,
                          PeriodicWidths widths, double cutoff);
 
 // The distinct neighbour cells (itself included) of cell (ix, iy, iz): the 27-stencil wrapped in
-// x/y, clipped in z, with duplicates removed where a periodic direction has fewer than 3 cells.
+// periodic x/y, clipped in z and in closed x/y, with duplicates removed where a periodic direction
+// has fewer than 3 cells.
 std::vector<int> neighbour_cells(const CellGrid& grid, int ix, int iy, int iz);
 
 }  // namespace detail
 
 // Calls visit(i, j, d) once for every unordered pair i < j of gridded points whose minimum-image
-// centre distance |d| is below cutoff, with d = x_j - x_i (m). Deterministic order (by cell).
+// centre distance |d| is below cutoff, with d = x_j - x_i (m); no image across a closed
+// direction. Deterministic order (by cell).
 template <class Visit>
 void for_each_pair_within(std::span<const Vec3> positions, std::span<const int> subset,
                           PeriodicWidths widths, double cutoff, Visit&& visit) {
@@ -113,14 +124,18 @@ void for_each_pair_within(std::span<const Vec3> positions, std::span<const int> 
                             // Both wrapped into [0, width): one period at most separates the
                             // minimum image from the plain difference.
                             Vec3 d = grid.member_positions[b] - x_i;
-                            if (d.x > half_x)
-                                d.x -= widths.x;
-                            else if (d.x < -half_x)
-                                d.x += widths.x;
-                            if (d.y > half_y)
-                                d.y -= widths.y;
-                            else if (d.y < -half_y)
-                                d.y += widths.y;
+                            if (grid.periodic_x) {
+                                if (d.x > half_x)
+                                    d.x -= widths.x;
+                                else if (d.x < -half_x)
+                                    d.x += widths.x;
+                            }
+                            if (grid.periodic_y) {
+                                if (d.y > half_y)
+                                    d.y -= widths.y;
+                                else if (d.y < -half_y)
+                                    d.y += widths.y;
+                            }
                             if (norm_squared(d) >= cutoff_squared) continue;
                             const int j = grid.members[b];
                             if (i < j)

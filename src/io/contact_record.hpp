@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "contact/contact_geometry.hpp"
 #include "geometry/vec.hpp"
@@ -25,6 +26,9 @@ struct ContactRecord {
     Vec3 point;
     double normal_force = 0.0;
     Vec3 tangential_force;
+    // For j = wall_id, the wall's name as contacts.csv's `wall` column gives it (floor, x0, x1,
+    // y0, y1, tube, mesh:<k>); empty for a particle, and for the older form without the column.
+    std::string wall;
 };
 
 }  // namespace cylpack::io

@@ -333,6 +333,8 @@ std::vector<ContactRecord> read_contacts_csv(const std::filesystem::path& path,
         const bool j_ok = read_particle(row, c_j, "j", true, c.j);
         ok = j_ok && ok;
         if (j_ok) ok = check_partner_and_wall(row, c.j == wall_id) && ok;
+        if (ok && c.j == wall_id && wall_column != std::string::npos)
+            c.wall = std::string(trim_field(row.fields[wall_column]));
         if (ok && c.i == c.j) {
             problems.add(
                 row.line, position[c_j] + 1,

@@ -51,7 +51,8 @@ RunPacking read_packing_csv(const std::filesystem::path& path);
 // partner (`particle` or `wall`, as j says) and wall (a DESIGN.md wall name in a wall row, empty in
 // a particle row). The scenario is a DESIGN.md label (`none` included). Throws RunReadError as
 // read_packing_csv does, and for ids out of range, i == j, partner or wall at odds with j, and
-// unknown scenario labels. The wall's name is checked, not kept: every wall is wall_id.
+// unknown scenario labels. Every wall is j = wall_id; the wall's name is kept in
+// ContactRecord::wall (empty in the older form, whose only wall is the floor).
 std::vector<ContactRecord> read_contacts_csv(const std::filesystem::path& path,
                                              std::size_t particle_count);
 
