@@ -570,9 +570,11 @@ fs::path scratch_directory(const std::string& name) {
     return dir;
 }
 
-// A run directory of the hand bed: config.toml with its box, packing.csv.
-fs::path hand_run(const fs::path& dir) {
+// A run directory of the hand bed: config.toml with its box (the container's shape as given),
+// packing.csv.
+fs::path hand_run(const fs::path& dir, const std::string& container = "periodic_box") {
     Config config;
+    config.container.shape = container;
     config.box.width_x = width;
     config.box.width_y = width;
     config.particles.count = 7;
@@ -631,6 +633,22 @@ TEST(BedExport, BinaryStlReadsBackAsClosedOutwardShells) {
     const double exact = hand_bed_exact_volume(1.0);
     EXPECT_NEAR(total, summary.mesh_volume, 1e-5 * exact);  // float rounding of the vertices
     EXPECT_LT(std::fabs(total / exact - 1.0), 0.01);
+    fs::remove_all(dir);
+}
+
+// A closed box has no periodic images: the hand bed's particles across the faces are one shell
+// each, not clipped there (only the floor clips), where the periodic box above makes 15 pieces.
+TEST(BedExport, ClosedBoxMakesOneShellPerParticle) {
+    const fs::path dir = scratch_directory("closed");
+    for (const std::string shape : {"box", "tube"}) {
+        const fs::path run = hand_run(dir / shape, shape);
+        mesh::BedExportSettings settings;
+        settings.stl = dir / (shape + ".stl");
+        const mesh::BedExportSummary summary = mesh::export_bed(run, settings);
+        EXPECT_EQ(summary.particle_count, 7u);
+        EXPECT_EQ(summary.shell_count, 7u) << shape;
+        EXPECT_EQ(shells_of(read_binary_stl(*settings.stl)).count, 7u) << shape;
+    }
     fs::remove_all(dir);
 }
 

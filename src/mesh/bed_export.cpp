@@ -9,6 +9,7 @@
 #include "io/run_output.hpp"
 #include "io/run_reader.hpp"
 #include "mesh/mesh_files.hpp"
+#include "walls/container.hpp"
 
 namespace cylpack::mesh {
 namespace {
@@ -98,9 +99,14 @@ BedExportSummary export_bed(const std::filesystem::path& run, const BedExportSet
     check_settings(settings.mesh);
     const Config config = read_run_config(run);
     const io::RunPacking packing = io::read_packing_csv(run / "packing.csv");
-    // The box of every run so far (DESIGN.md): periodic in x and y, the floor at z = 0.
-    const PeriodicBox box{
-        {0.0, 0.0, 0.0}, {config.box.width_x, config.box.width_y, config.box.height}, true, true};
+    // The run's box, the floor at z = 0: periodic in x and y for the paper's periodic_box, closed
+    // for a box or tube, whose particles lie inside the walls whole (no image, no clip there).
+    const bool periodic = container_is_periodic(
+        container_shape_from_name(config.container.shape).value_or(ContainerShape::periodic_box));
+    const PeriodicBox box{{0.0, 0.0, 0.0},
+                          {config.box.width_x, config.box.width_y, config.box.height},
+                          periodic,
+                          periodic};
     const BedMesh mesh = bed_mesh(packing.poses, packing.shapes, box, settings.mesh);
 
     BedExportSummary summary;
