@@ -184,6 +184,51 @@ def stack_bar_offsets(levels):
     return width, [(k - 0.5 * (levels - 1)) * width for k in range(levels)]
 
 
+# The porosity profiles against the distance to the side wall that `cylpack analyze` writes for a
+# tube (radial_porosity.csv) or a closed box (wall_porosity.csv): file, its distance column in
+# units of d_pe, the axis label, the plot's name, title and what the distance is.
+WALL_PROFILES = (
+    ("radial_porosity.csv", "r_over_dpe", "radial position r / d_pe (0 = the axis)",
+     "radial_porosity", "Radial porosity profile",
+     "Porosity of thin cylindrical shells about the tube's axis, from the axis to the wall"),
+    ("wall_porosity.csv", "distance_over_dpe", "distance to the nearest side wall / d_pe",
+     "wall_porosity", "Porosity against the distance to the wall",
+     "Porosity of the contours at equal distance from the box's side walls, from the walls to "
+     "the centre"),
+)
+
+
+def plot_wall_profiles(p, run, analysis):
+    """The plots of WALL_PROFILES whose file the run has (none for a periodic box); the names of
+    the plots made."""
+    made = []
+    container = analysis.get("container") or {}
+    for name, column, xlabel, plot, title, what in WALL_PROFILES:
+        path = os.path.join(run, name)
+        if not os.path.exists(path):
+            continue
+        c = read_columns(path)
+        fig, ax = p.figure()
+        ax.plot(c[column], c["porosity"], "-", color="C0", lw=1.2)
+        bulk = container.get("bulk_porosity")
+        if bulk is not None:
+            ax.axhline(bulk, color="C1", ls="--", lw=1, label="bulk porosity %.4f" % bulk)
+            ax.legend(fontsize=8)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("porosity (–)")
+        ax.set_ylim(0.0, 1.05)
+        ax.set_xlim(left=0.0)
+        z = container.get("bulk_z_range_m") or [None, None]
+        band = ("between z = %.4g and %.4g m" % (z[0], z[1])) if None not in z else "in the band"
+        ratio = container.get("tube_to_particle_ratio")
+        p.save(fig, plot, title,
+               "%s, %s (the central band of the bulk porosity), in bins of d_pe/20; d_pe the "
+               "diameter of the sphere of equal volume%s (docs/packed_beds.md)."
+               % (what, band, "; D_t/d_pe = %.3g" % ratio if ratio else ""))
+        made.append(plot)
+    return made
+
+
 def make_plots(run, out, analysis, config, plt):
     from matplotlib.ticker import MaxNLocator
     p = Plotter(out, plt)
@@ -208,7 +253,11 @@ def make_plots(run, out, analysis, config, plt):
            "the ordered bottom layer shows as the oscillation near the floor (section 4.2).")
 
     for name, title, what in (("rdf", "Radial distribution function g(r)",
-                               "bin 0.02 d_p, particles with centres in the slab, periodic in x, y"),
+                               "bin 0.02 d_p, particles with centres in the slab, "
+                               + ("periodic in x, y"
+                                  if (analysis.get("container") or {}).get("periodic_images", True)
+                                  else "no periodic images (closed container; shells cut by "
+                                  "the walls not corrected)")),
                               ("rdf_local", "Local radial distribution function",
                                "the near range at a finer bin (Fig. 8c)")):
         c = read_columns(at(name + ".csv"))
@@ -367,6 +416,8 @@ def make_plots(run, out, analysis, config, plt):
     p.save(fig, "excluded_volume", "Excluded volume against aspect ratio",
            "Orientation-averaged excluded volume over particle volume (Fig. 5); eq. 7b as printed "
            "is wrong, see docs/excluded_volume.md.")
+
+    plot_wall_profiles(p, run, analysis)
 
     fig, ax = p.figure()
     s = analysis["sphericity"]
