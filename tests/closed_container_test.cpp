@@ -119,6 +119,84 @@ TEST(ClosedBoxRdf, PairCountsAreThePlainDistanceCounts) {
         EXPECT_DOUBLE_EQ(rdf.pair_count[b], truth[b]) << "bin " << b;
 }
 
+// The sphere's fraction inside the side walls against a dense sampling of the sphere (uniform in
+// z and the angle, Archimedes), for spheres across a box's corner and a tube's wall, clipped by
+// a slab.
+TEST(ClosedBoxRdf, SphereFractionInsideTheWallsMatchesSampling) {
+    using Footprint = RdfOptions::ContainerFootprint;
+    const Footprint box{Footprint::Kind::box, 0.1, 0.08, 0.0, 0.0, 0.0};
+    const Footprint tube{Footprint::Kind::tube, 0.0, 0.0, 0.05, 0.05, 0.04};
+    const auto inside = [](const Footprint& f, double x, double y) {
+        return f.kind == Footprint::Kind::box
+                   ? x >= 0.0 && x <= f.width_x && y >= 0.0 && y <= f.width_y
+                   : std::hypot(x - f.axis_x, y - f.axis_y) <= f.radius;
+    };
+    struct Case {
+        const Footprint* footprint;
+        Vec3 centre;
+        double r;
+    };
+    const Case cases[] = {{&box, {0.01, 0.015, 0.05}, 0.03},  {&box, {0.05, 0.004, 0.05}, 0.02},
+                          {&box, {0.002, 0.078, 0.01}, 0.05}, {&tube, {0.08, 0.05, 0.05}, 0.02},
+                          {&tube, {0.05, 0.05, 0.02}, 0.06},  {&tube, {0.06, 0.07, 0.09}, 0.03}};
+    const double z_low = 0.0, z_high = 0.1;
+    for (const Case& c : cases) {
+        const int nz = 2000, nphi = 2000;
+        double in = 0.0, all = 0.0;
+        for (int a = 0; a < nz; ++a) {
+            const double u = -c.r + (a + 0.5) * 2.0 * c.r / nz;
+            const double z = c.centre.z + u;
+            if (z < z_low || z > z_high) continue;
+            const double rho = std::sqrt(c.r * c.r - u * u);
+            for (int b = 0; b < nphi; ++b) {
+                const double phi = (b + 0.5) * 2.0 * std::numbers::pi / nphi;
+                in += inside(*c.footprint, c.centre.x + rho * std::cos(phi),
+                             c.centre.y + rho * std::sin(phi));
+                all += 1.0;
+            }
+        }
+        EXPECT_NEAR(footprint_sphere_fraction(*c.footprint, c.centre, c.r, z_low, z_high), in / all,
+                    2e-3)
+            << "centre " << c.centre.x << " " << c.centre.y << " " << c.centre.z << " r " << c.r;
+    }
+    EXPECT_DOUBLE_EQ(footprint_sphere_fraction(Footprint{}, {0.0, 0.0, 0.0}, 1.0, 0.0, 1.0), 1.0);
+    EXPECT_DOUBLE_EQ(footprint_sphere_fraction(box, {0.05, 0.04, 0.05}, 0.03, 0.0, 0.1), 1.0);
+}
+
+// Uniform random points filling a closed box and a tube: g = 1 at every r with the shells
+// clipped at the walls (the ideal-gas truth), where shells left whole fall well below 1.
+TEST(ClosedBoxRdf, IdealGasGivesOneWithTheWallCorrection) {
+    using Footprint = RdfOptions::ContainerFootprint;
+    for (const bool tube : {false, true}) {
+        const double width = 0.3, height = 0.3;
+        std::vector<Vec3> points = uniform_points(tube ? 3000 : 2400, width, width, height, 21);
+        if (tube)  // keep the points inside the tube of radius 0.15 about the box's centre line
+            std::erase_if(points,
+                          [&](Vec3 p) { return std::hypot(p.x - 0.15, p.y - 0.15) > 0.15; });
+        RdfOptions options;
+        options.bin_width = 0.005;
+        options.r_max = 0.12;
+        options.cross_section_area = tube ? std::numbers::pi * 0.15 * 0.15 : width * width;
+        options.footprint = tube ? Footprint{Footprint::Kind::tube, 0.0, 0.0, 0.15, 0.15, 0.15}
+                                 : Footprint{Footprint::Kind::box, width, width, 0.0, 0.0, 0.0};
+        const PeriodicWidths closed{width, width, false, false};
+        const Slab slab{0.0, height};
+        const RadialDistribution rdf = radial_distribution(points, closed, slab, options);
+        int checked = 0;
+        for (std::size_t b = 0; b < rdf.g.size(); ++b) {
+            if (rdf.r_low[b] < 0.02) continue;
+            const double expected = rdf.pair_count[b] / rdf.g[b];
+            EXPECT_NEAR(rdf.g[b], 1.0, 5.0 * std::sqrt(2.0 / expected))
+                << (tube ? "tube" : "box") << " r " << rdf.r_centre[b];
+            ++checked;
+        }
+        EXPECT_GT(checked, 15);
+        options.footprint = {};
+        const RadialDistribution whole = radial_distribution(points, closed, slab, options);
+        EXPECT_LT(whole.g.back(), 0.85) << (tube ? "tube" : "box");
+    }
+}
+
 // analyze_run on a closed box with the two opposite-wall particles of the test above, one column
 // each: no stack, no gap neighbour, no RDF pair between the columns, and analysis.json says so.
 TEST(ClosedBoxAnalysis, AnalyzeRunCountsNoPairAcrossTheWalls) {

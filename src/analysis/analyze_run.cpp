@@ -242,6 +242,12 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) 
     RdfOptions rdf_options = paper_rdf_options(
         d_p, a.diameter, a.length, rdf_reach_units(options.rdf_max_units, a.diameter, a.length));
     rdf_options.cross_section_area = box.cross_section_area;
+    using Footprint = RdfOptions::ContainerFootprint;
+    if (*container_shape == ContainerShape::tube)
+        rdf_options.footprint = {Footprint::Kind::tube,  0.0, 0.0, box.axis_x, box.axis_y,
+                                 0.5 * box.tube_diameter};
+    else if (*container_shape == ContainerShape::box)
+        rdf_options.footprint = {Footprint::Kind::box, a.widths.x, a.widths.y, 0.0, 0.0, 0.0};
     rdf_options.r_max =
         capped_r_max(rdf_options.r_min, rdf_options.r_max, rdf_options.bin_width, half_width);
     a.rdf = radial_distribution(positions, a.widths, a.slab, rdf_options);
@@ -351,9 +357,11 @@ nlohmann::ordered_json analysis_json(const RunAnalysis& a) {
             container["closed_container_notes"] =
                 "no periodic images: pairs (RDF, stacks, coordination within gaps) are counted "
                 "only inside the container; packing density and bulk porosity use the "
-                "container's cross-section; the RDF's ideal shells are not corrected for the "
-                "walls, so g(r) is biased low where shells reach a wall; the excluded-volume "
-                "ratios are formulas of L/D alone and do not depend on the container";
+                "container's cross-section; the RDF's ideal shells are clipped at the side walls "
+                "as at the slab's planes (an ideal gas filling the container gives g = 1), so the "
+                "centres' depletion layer at the wall makes g(r) a little below 1 at large r; "
+                "the excluded-volume ratios are formulas of L/D alone and do not depend on the "
+                "container";
         j["container"] = container;
     }
     j["sphericity"] = {{"sphericity", a.porosity_sphericity.sphericity},
