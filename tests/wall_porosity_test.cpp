@@ -299,6 +299,10 @@ TEST(TubeAnalysis, ContainerKeysAndRadialProfileFile) {
         EXPECT_EQ(f.text.substr(0, f.text.find('\n')), "r_m,r_over_dpe,porosity");
     }
     EXPECT_TRUE(found);
+    EXPECT_EQ(c["wall_orientation_file"], "wall_orientation.csv");
+    int oriented = 0;
+    for (const WallOrientationBin& b : a.container.wall_orientation) oriented += b.count;
+    EXPECT_EQ(oriented, static_cast<int>(particles_in_slab(a.positions, a.slab).size()));
     ASSERT_FALSE(a.container.wall_profile.empty());
     EXPECT_NEAR(a.container.wall_profile.back().high, 0.025, 1e-15);
 }

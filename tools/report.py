@@ -226,6 +226,27 @@ def plot_wall_profiles(p, run, analysis):
                "diameter of the sphere of equal volume%s (docs/packed_beds.md)."
                % (what, band, "; D_t/d_pe = %.3g" % ratio if ratio else ""))
         made.append(plot)
+    path = os.path.join(run, "wall_orientation.csv")
+    if os.path.exists(path):
+        c = read_columns(path)
+        fig, ax = p.figure()
+        keep = [k for k, n in enumerate(c["count"]) if n > 0]
+        x = [c["distance_over_dpe"][k] for k in keep]
+        ax.plot(x, [c["mean_abs_cos_wall_normal"][k] for k in keep], "o-", color="C0", ms=3,
+                lw=1, label="mean |a · n|, n the wall's normal")
+        ax.plot(x, [math.sin(math.radians(c["mean_abs_theta_z_deg"][k])) for k in keep], "s-",
+                color="C2", ms=3, lw=1, label="sin of mean |θ_z| (1 = vertical)")
+        ax.axhline(0.5, color="0.5", ls=":", lw=1, label="random axes: mean |a · n| = 1/2")
+        ax.set_xlabel("distance of the centre from the side wall / d_pe")
+        ax.set_ylabel("orientation (–)")
+        ax.set_ylim(0.0, 1.05)
+        ax.set_xlim(left=0.0)
+        ax.legend(fontsize=8)
+        p.save(fig, "wall_orientation", "Orientation against the distance to the wall",
+               "Particles with their centre in the central band, in bins of d_pe/4 of the "
+               "centre's distance from the side wall: near the wall the axes lie along it "
+               "(|a · n| small) (docs/packed_beds.md).")
+        made.append("wall_orientation")
     return made
 
 

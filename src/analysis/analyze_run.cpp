@@ -198,6 +198,23 @@ RunAnalysis analyze_run(const io::RunData& run, const AnalysisOptions& options) 
     else if (*container_shape == ContainerShape::box)
         box.wall_profile = wall_distance_porosity_profile(p.shapes, p.poses, a.widths.x, a.widths.y,
                                                           box.bulk_band, wall_profile_options);
+    if (!periodic) {
+        SideWalls walls;
+        walls.tube = *container_shape == ContainerShape::tube;
+        walls.axis_x = box.axis_x;
+        walls.axis_y = box.axis_y;
+        walls.radius = 0.5 * box.tube_diameter;
+        walls.width_x = a.widths.x;
+        walls.width_y = a.widths.y;
+        std::vector<Vec3> centres(p.poses.size()), particle_axes(p.poses.size());
+        for (std::size_t k = 0; k < p.poses.size(); ++k) {
+            centres[k] = p.poses[k].position;
+            particle_axes[k] = normalized(axis(p.poses[k]));
+        }
+        box.wall_orientation = wall_orientation_profile(
+            centres, particle_axes, walls, a.slab,
+            options.wall_orientation_bin_over_dpe * box.equal_volume_sphere_diameter);
+    }
     {
         std::vector<char> on_wall(p.poses.size(), 0);
         for (const ContactRecord& c : run.contacts)
@@ -347,6 +364,7 @@ nlohmann::ordered_json analysis_json(const RunAnalysis& a) {
             {"fraction_touching_wall", c.fraction_touching_wall},
             {"wall_profile_file", tube ? Json("radial_porosity.csv")
                                        : (c.shape == "box" ? Json("wall_porosity.csv") : Json())},
+            {"wall_orientation_file", c.periodic ? Json() : Json("wall_orientation.csv")},
             {"wall_profile_bin_m", c.wall_profile.empty() ? Json()
                                                           : Json(c.wall_profile.front().high -
                                                                  c.wall_profile.front().low)}};
@@ -468,6 +486,18 @@ std::vector<CurveFile> analysis_csv_files(const RunAnalysis& a) {
         else
             files.push_back({"wall_porosity.csv",
                              csv_text({"distance_m", "distance_over_dpe", "porosity"}, rows)});
+    }
+    if (!a.container.periodic) {
+        const double d_pe = a.container.equal_volume_sphere_diameter;
+        std::vector<std::vector<std::string>> rows;
+        for (const WallOrientationBin& b : a.container.wall_orientation)
+            rows.push_back({num(b.centre), num(b.centre / d_pe), num(b.count),
+                            num(b.mean_absolute_theta_z_deg),
+                            num(b.mean_absolute_cos_wall_normal)});
+        files.push_back(
+            {"wall_orientation.csv", csv_text({"distance_m", "distance_over_dpe", "count",
+                                               "mean_abs_theta_z_deg", "mean_abs_cos_wall_normal"},
+                                              rows)});
     }
     files.push_back({"rdf.csv", rdf_csv(a.rdf)});
     files.push_back({"rdf_local.csv", rdf_csv(a.rdf_local)});

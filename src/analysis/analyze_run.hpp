@@ -14,6 +14,7 @@
 #include "analysis/packing_density.hpp"
 #include "analysis/rdf.hpp"
 #include "analysis/stacks.hpp"
+#include "analysis/wall_orientation.hpp"
 #include "analysis/wall_porosity.hpp"
 #include "io/run_reader.hpp"
 
@@ -49,6 +50,9 @@ struct AnalysisOptions {
     // Bin of the porosity profiles against the distance to the wall (radial_porosity.csv,
     // wall_porosity.csv), in units of d_pe, the diameter of the sphere of equal volume.
     double wall_profile_bin_over_dpe = 0.05;
+    // Bin of the axes' orientation against the centres' distance to the wall
+    // (wall_orientation.csv), in units of d_pe: a count of centres, so coarser.
+    double wall_orientation_bin_over_dpe = 0.25;
 };
 
 // The container the run was poured into ([container] of config.toml) and its packed-bed
@@ -67,6 +71,7 @@ struct ContainerAnalysis {
     int particles_touching_wall = 0;            // with a contacts.csv row on a side wall or tube
     double fraction_touching_wall = 0.0;        // of all particles
     std::vector<PorosityBin> wall_profile;      // radial (tube) or wall distance (box); else empty
+    std::vector<WallOrientationBin> wall_orientation;  // slab centres; closed containers only
 };
 
 // The isotropic excluded-volume ratios V_ex / V_p at the run's L/D (eqs. 7a-c).

@@ -71,6 +71,16 @@ class WallProfilePlots(unittest.TestCase):
         self.assertIn("distance to the nearest side wall / d_pe", text)
         self.assertIn("porosity", text)
 
+    def test_wall_orientation_is_plotted_when_present(self):
+        self.write("wall_orientation.csv", "distance_m,distance_over_dpe,count,"
+                   "mean_abs_theta_z_deg,mean_abs_cos_wall_normal",
+                   [(0.0014, 0.125, 12, 40.0, 0.2), (0.0043, 0.375, 0, 0.0, 0.0),
+                    (0.0072, 0.625, 9, 30.0, 0.45)])
+        made, _ = self.plot()
+        self.assertEqual(made, ["wall_orientation"])
+        text = self.svg_text("wall_orientation")
+        self.assertIn("distance of the centre from the side wall / d_pe", text)
+
     def test_no_file_no_plot(self):
         made, plots = self.plot({"container": {"shape": "periodic_box"}})
         self.assertEqual(made, [])
