@@ -288,6 +288,8 @@ CYLPACK_HD bool warm_smoothed_contact(const Cylinder& ci, Vec3 xi, Vec3 ai, cons
     const double level = warm.level - motion;
     if (!(level > last.overlap)) return false;
     const Vec3 offset = xj - xi;
+    const double reach = bounding_radius(ci) + bounding_radius(cj);
+    if (norm_squared(offset) > reach * reach) return false;
     const double size = ci.radius + cj.radius + ci.length + cj.length;
     Vec3 n = last.normal;
     double depth = last.overlap, factor = 1.0;

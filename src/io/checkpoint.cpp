@@ -176,6 +176,9 @@ class Reader {
     WarmStart warm_start(const char* field) {
         WarmStart w;
         w.level = value<double>(field);
+        // -infinity (no certificate) or finite: +infinity or NaN would certify any motion.
+        if (std::isnan(w.level) || w.level == HUGE_VAL)
+            fail(std::string("warm-start level ") + std::to_string(w.level) + " in " + field);
         const auto zone = [&] {
             const auto code = value<std::uint8_t>(field);
             if (code > static_cast<std::uint8_t>(SupportZone::rim))

@@ -286,13 +286,14 @@ CYLPACK_HD bool solve_band_circle(const PairFrame& pair, Vec3 band_axis, Vec3 ot
 // body giving its edge. Skipped where a lower bound of f over the whole circle shows that it
 // cannot beat the best so far (consider() would keep the old best anyway); otherwise the
 // closed-form minimum (solve_band_circle), and only where the band axis meets the other body's
-// projection (min f >= R_b, so only for overlaps deeper than R_b) the sampled search.
+// projection (min f >= R_b, so only where R_b lies below the prune level: overlaps deeper than
+// R_b, or than R_b / 2 when near minima are kept) the sampled search.
 CYLPACK_HD void minimise_band_circle(const PairFrame& pair, Vec3 band_axis, const Cylinder& band,
                                      Vec3 other_axis, const Cylinder& other, BestDirection& best) {
     if (band_circle_lower_bound(pair, band_axis, band.radius, other_axis, other) <
             best.prune_level() - pair.tie_margin &&
         !solve_band_circle(pair, band_axis, other_axis, other, best) &&
-        band.radius < best.value - pair.tie_margin)
+        band.radius < best.prune_level() - pair.tie_margin)
         search_band_circle(pair, band_axis, band.radius, other_axis, other, best);
 }
 
