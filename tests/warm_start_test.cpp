@@ -29,10 +29,6 @@ double motion_of(const Cylinder& c, Vec3 x0, Vec3 a0, Vec3 x1, Vec3 a1) {
     return norm(x1 - x0) + bounding_radius(c) * norm(a1 - a0);
 }
 
-struct Agreement {
-    int touching_steps = 0, accepted = 0;
-};
-
 // Expects the warm result to equal the full one, within the solver's tolerance.
 void expect_same_contact(const ContactGeometry& warm, const ContactGeometry& full, double size,
                          const std::string& where) {
@@ -45,10 +41,18 @@ void expect_same_contact(const ContactGeometry& warm, const ContactGeometry& ful
     EXPECT_NEAR(warm.force_factor, full.force_factor, 1e-6) << where;
 }
 
-TEST(WarmStart, AgreesWithTheFullSearchOnMovingPairsOfEveryFamily) {
+// Pairs of every family moved step by step: j moves by step_fraction of the pair's overlap and
+// turns by `turn` rad per step, 30 steps. Where the warm start accepts, it must give the full
+// search's contact. Beside it runs the same warm start told that nothing moved (motion 0): the
+// steps where that one accepts a depth the full search does not give are counted (blind_wrong),
+// to show that the motion bound is what declines them.
+struct Agreement {
+    int touching_steps = 0, accepted = 0, blind_wrong = 0;
+};
+
+Agreement moving_pairs(double step_fraction, double turn) {
     Agreement total;
     for (const auto family : all_pair_families) {
-        Agreement in_family;
         for (const testing::GeneratedPair& g : generate_pairs(family, 40, 7)) {
             const Cylinder ci = g.pair.cylinder_i, cj = g.pair.cylinder_j;
             const double size = ci.radius + cj.radius + ci.length + cj.length;
@@ -56,15 +60,13 @@ TEST(WarmStart, AgreesWithTheFullSearchOnMovingPairsOfEveryFamily) {
             std::normal_distribution<double> normal;
             const Vec3 drift = normalized(Vec3{normal(rng), normal(rng), normal(rng)});
             const Vec3 spin = normalized(Vec3{normal(rng), normal(rng), normal(rng)});
-            // Per step, j moves by 1 % of the pair's overlap and turns by 1e-5 rad: a pair in
-            // a forming bed (some steps the certificate holds, some it does not).
-            const double step = 0.01 * g.shift, turn = 1e-5;
+            const double step = step_fraction * g.shift;
             Vec3 xj = g.pair.pose_j.position;
             Quat qj = g.pair.pose_j.orientation;
             const Vec3 xi = g.pair.pose_i.position;
             const Vec3 ai = normalized(axis(g.pair.pose_i));
-            ContactGeometry last;
-            WarmStart warm;
+            ContactGeometry last, blind_last;
+            WarmStart warm, blind_warm;
             Vec3 last_xj = xj, last_aj = normalized(axis(Pose{xj, qj}));
             for (int k = 0; k < 30; ++k) {
                 xj = xj + step * drift;
@@ -76,30 +78,55 @@ TEST(WarmStart, AgreesWithTheFullSearchOnMovingPairsOfEveryFamily) {
                 const ContactGeometry full =
                     smoothed_collide_with_axes(ci, xi, ai, cj, xj, aj, cold, 1.0, &full_warm);
                 ContactGeometry result;
-                const bool accepted =
-                    last.touching &&
-                    warm_smoothed_contact(ci, xi, ai, cj, xj, aj, last, warm, motion, 1.0, result);
-                if (accepted) {
+                if (last.touching && warm_smoothed_contact(ci, xi, ai, cj, xj, aj, last, warm,
+                                                           motion, 1.0, result)) {
                     expect_same_contact(result, full, size,
                                         std::string(family_name(family)) + " pair " +
                                             std::to_string(g.index) + " step " + std::to_string(k));
-                    ++in_family.accepted;
+                    ++total.accepted;
                 } else {
                     result = full;
                     warm = full_warm;
                 }
-                in_family.touching_steps += full.touching ? 1 : 0;
+                ContactGeometry blind;
+                if (blind_last.touching && warm_smoothed_contact(ci, xi, ai, cj, xj, aj, blind_last,
+                                                                 blind_warm, 0.0, 1.0, blind)) {
+                    if (!full.touching ||
+                        std::fabs(blind.overlap - full.overlap) > 1e-6 * full.overlap)
+                        ++total.blind_wrong;
+                } else {
+                    blind = full;
+                    blind_warm = full_warm;
+                }
+                total.touching_steps += full.touching ? 1 : 0;
                 last = result;
+                blind_last = blind;
                 last_xj = xj;
                 last_aj = aj;
             }
         }
-        total.touching_steps += in_family.touching_steps;
-        total.accepted += in_family.accepted;
     }
+    return total;
+}
+
+TEST(WarmStart, AgreesWithTheFullSearchOnMovingPairsOfEveryFamily) {
+    // Per step 1 % of the overlap and 1e-5 rad: a pair in a forming bed (some steps the
+    // certificate holds, some it does not).
+    const Agreement total = moving_pairs(0.01, 1e-5);
     // The certificate holds for a good part of the steps (else the warm start would be untested).
     EXPECT_GT(total.accepted, total.touching_steps / 4)
         << total.accepted << " of " << total.touching_steps;
+}
+
+TEST(WarmStart, TheMotionBoundIsWhatKeepsItRight) {
+    // Per step 5 % of the overlap and 0.01 rad: within 30 steps some pairs' lowest minimum moves to
+    // another basin. The warm start still agrees with the full search at every step it accepts
+    // (moving_pairs checks it), and the same warm start without the motion bound accepts depths
+    // the full search does not give (4 of ~6,100 touching steps when this was written): the bound,
+    // not luck, declines them.
+    const Agreement total = moving_pairs(0.05, 0.01);
+    EXPECT_GT(total.blind_wrong, 0);
+    EXPECT_GT(total.accepted, 0);
 }
 
 TEST(WarmStart, DeclinesWhereTheMotionUsesUpTheCertificate) {
