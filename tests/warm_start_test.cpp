@@ -13,7 +13,9 @@
 
 #include "contact/smoothed_contact.hpp"
 #include "engine/simulation.hpp"
+#include "io/checkpoint.hpp"
 #include "io/config.hpp"
+#include "io/run_output.hpp"
 #include "io/simulation_config.hpp"
 #include "support/pair_families.hpp"
 
@@ -203,6 +205,37 @@ TEST(WarmStart, EveryContactOfAPourIsTheFullSearchsAtItsPoses) {
     EXPECT_GT(compared, 1000);
     EXPECT_GT(s.timings().warm_starts, s.timings().touching_pairs / 4)
         << s.timings().warm_starts << " of " << s.timings().touching_pairs;
+}
+
+TEST(WarmStart, AResumeWhereContactsHoldCertificatesGivesTheSameBits) {
+    // The warm start's state (each contact's level and zones) travels in the checkpoint: a forming
+    // bed stopped where most contacts hold a certificate and resumed from the checkpoint's bytes,
+    // on another thread count, goes on to the same bits as the uninterrupted run.
+    Config config;
+    config.particles.count = 150;
+    config.box.width_x = 0.05;
+    config.box.width_y = 0.05;
+    config.box.height = 0.25;
+    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
+    settings.threads = 2;
+    Simulation whole(settings);
+    whole.insert_particles(insertion_settings(config));
+    while (whole.time() < 0.3) whole.step();
+    int certified = 0;
+    for (const PairContact& c : whole.pair_contacts()) certified += std::isfinite(c.warm.level);
+    ASSERT_GT(certified, static_cast<int>(whole.pair_contacts().size()) / 4)
+        << certified << " of " << whole.pair_contacts().size();
+    const std::string bytes = io::serialize_checkpoint({to_toml(config), 1.0, whole.state()});
+    settings.threads = 1;
+    Simulation resumed(settings);
+    resumed.restore(io::parse_checkpoint(bytes, "memory").state);
+    for (int k = 0; k < 200; ++k) {
+        whole.step();
+        resumed.step();
+    }
+    EXPECT_GT(resumed.timings().warm_starts, 0);
+    EXPECT_EQ(io::packing_csv(whole), io::packing_csv(resumed));
+    EXPECT_EQ(io::contacts_csv(whole), io::contacts_csv(resumed));
 }
 
 }  // namespace
