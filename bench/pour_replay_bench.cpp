@@ -111,8 +111,9 @@ struct WarmState {
 std::vector<double> motion_bounds(const Replay& r, const Frame& from, const Frame& to) {
     std::vector<double> bound(r.shapes.size());
     for (std::size_t p = 0; p < bound.size(); ++p)
-        bound[p] = norm(r.box.minimum_image(to.positions[p] - from.positions[p])) +
-                   bounding_radius(r.shapes[p]) * norm(to.axes[p] - from.axes[p]);
+        bound[p] = support_motion_bound(bounding_radius(r.shapes[p]),
+                                        r.box.minimum_image(to.positions[p] - from.positions[p]),
+                                        from.axes[p], to.axes[p]);
     return bound;
 }
 

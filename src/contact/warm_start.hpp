@@ -18,4 +18,13 @@ struct WarmStart {
     SupportZone zone_i = SupportZone::rim, zone_j = SupportZone::rim;  // of the contact's minimum
 };
 
+// How far any support extent of one body, and n . x of its centre, can move between two poses
+// (m): |displacement| + bounding radius * |change of its unit axis|. A cylinder's shape depends on
+// its axis alone, and the smallest rotation taking a to a' moves each point x by at most
+// |a' - a| |x|. The motion warm_smoothed_contact takes is the sum of the pair's two bodies'.
+CYLPACK_HD double support_motion_bound(double bounding_radius, Vec3 displacement, Vec3 axis_before,
+                                       Vec3 axis_after) {
+    return norm(displacement) + bounding_radius * norm(axis_after - axis_before);
+}
+
 }  // namespace cylpack

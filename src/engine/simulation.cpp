@@ -317,10 +317,11 @@ void Simulation::compute_forces() {
 #pragma omp parallel for schedule(static) num_threads(threads_)
     for (std::ptrdiff_t p = 0; p < signed_count; ++p) {
         unit_axis_[p] = normalized(axis(Pose{position_[p], orientation_[p]}));
-        motion_bound_[p] = warm_start
-                               ? norm(box.minimum_image(position_[p] - last_position_[p])) +
-                                     bounding_radius_[p] * norm(unit_axis_[p] - last_unit_axis_[p])
-                               : HUGE_VAL;
+        motion_bound_[p] =
+            warm_start ? support_motion_bound(bounding_radius_[p],
+                                              box.minimum_image(position_[p] - last_position_[p]),
+                                              last_unit_axis_[p], unit_axis_[p])
+                       : HUGE_VAL;
     }
     last_position_ = position_;
     last_unit_axis_ = unit_axis_;
