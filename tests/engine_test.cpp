@@ -16,10 +16,14 @@
 #include "io/run_output.hpp"
 #include "io/simulation_config.hpp"
 #include "model/time_step.hpp"
+#include "support/pour.hpp"
 #include "support/resting_depth.hpp"
 
 namespace cylpack {
 namespace {
+
+using testing::make_pour;
+using testing::pour_settings;
 
 constexpr double pi = std::numbers::pi;
 
@@ -353,22 +357,6 @@ Config small_pour_config(std::int64_t count, double width, double height) {
     config.box.width_y = width;
     config.box.height = height;
     return config;
-}
-
-// The settings of a pour of this config on this many threads (the automatic step unless one is
-// given), and a simulation with its particles inserted.
-SimulationSettings pour_settings(const Config& config, int threads, double time_step = 0.0) {
-    TimeStepChoice choice = choose_time_step(config);
-    if (time_step > 0.0) choice.time_step = time_step;
-    SimulationSettings settings = simulation_settings(config, choice);
-    settings.threads = threads;
-    return settings;
-}
-
-Simulation make_pour(const Config& config, int threads, double time_step = 0.0) {
-    Simulation simulation(pour_settings(config, threads, time_step));
-    simulation.insert_particles(insertion_settings(config));
-    return simulation;
 }
 
 TEST(EngineDeterminism, OneAndTwoThreadsGiveIdenticalBits) {

@@ -16,12 +16,14 @@
 #include "io/run_output.hpp"
 #include "io/simulation_config.hpp"
 #include "support/energy.hpp"
+#include "support/pour.hpp"
 #include "support/resting_depth.hpp"
 #include "walls/wall.hpp"
 
 namespace cylpack {
 namespace {
 
+using testing::make_pour;
 using testing::total_energy;
 
 constexpr double pi = std::numbers::pi;
@@ -347,14 +349,6 @@ Config tube_pour(std::int64_t count = 50) {
     config.box.width_x = config.box.width_y = 0.06;
     config.box.height = 0.12;
     return config;
-}
-
-Simulation make_pour(const Config& config, int threads) {
-    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
-    settings.threads = threads;
-    Simulation s(settings);
-    s.insert_particles(insertion_settings(config));
-    return s;
 }
 
 // The deepest point of every particle outside the tube (m; < 0 inside), by its rims.

@@ -16,12 +16,14 @@
 #include "io/run_output.hpp"
 #include "io/simulation_config.hpp"
 #include "support/energy.hpp"
+#include "support/pour.hpp"
 #include "support/resting_depth.hpp"
 #include "walls/container.hpp"
 
 namespace cylpack {
 namespace {
 
+using testing::make_pour;
 using testing::total_energy;
 
 constexpr double pi = std::numbers::pi;
@@ -218,14 +220,6 @@ Config closed_box_pour(std::int64_t count = 50) {
     config.box.width_x = config.box.width_y = 0.05;
     config.box.height = 0.1;
     return config;
-}
-
-Simulation make_pour(const Config& config, int threads) {
-    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
-    settings.threads = threads;
-    Simulation s(settings);
-    s.insert_particles(insertion_settings(config));
-    return s;
 }
 
 std::size_t side_wall_contacts(const Simulation& s) {

@@ -16,8 +16,8 @@
 #include "io/checkpoint.hpp"
 #include "io/config.hpp"
 #include "io/run_output.hpp"
-#include "io/simulation_config.hpp"
 #include "support/pair_families.hpp"
+#include "support/pour.hpp"
 
 namespace cylpack {
 namespace {
@@ -25,11 +25,7 @@ namespace {
 using testing::all_pair_families;
 using testing::family_name;
 using testing::generate_pairs;
-
-// The bound on the change of one body's support extents between two poses (warm_smoothed_contact).
-double motion_of(const Cylinder& c, Vec3 x0, Vec3 a0, Vec3 x1, Vec3 a1) {
-    return norm(x1 - x0) + bounding_radius(c) * norm(a1 - a0);
-}
+using testing::make_pour;
 
 // Expects the warm result to equal the full one, within the solver's tolerance.
 void expect_same_contact(const ContactGeometry& warm, const ContactGeometry& full, double size,
@@ -74,7 +70,8 @@ Agreement moving_pairs(double step_fraction, double turn) {
                 xj = xj + step * drift;
                 qj = normalized(quat_from_axis_angle(spin, turn) * qj);
                 const Vec3 aj = normalized(axis(Pose{xj, qj}));
-                const double motion = motion_of(cj, last_xj, last_aj, xj, aj);
+                const double motion =
+                    support_motion_bound(bounding_radius(cj), xj - last_xj, last_aj, aj);
                 SeparationHint cold;
                 WarmStart full_warm;
                 const ContactGeometry full =
@@ -167,27 +164,31 @@ TEST(WarmStart, DeclinesWhereTheMotionUsesUpTheCertificate) {
     EXPECT_GT(checked, 10);
 }
 
-TEST(WarmStart, EveryContactOfAPourIsTheFullSearchsAtItsPoses) {
-    // 150 cylinders of L/D 1 poured into a 50 mm box from 0.25 m: while the bed forms, after each
-    // step every pair contact the engine holds (most of them warm-started) equals the full search
-    // at the poses of that step, and contacts.csv's label is collide's there.
+// 150 cylinders of L/D 1 poured into a 50 mm box from 0.25 m; at t = 0.3 s the bed is forming.
+Config forming_bed() {
     Config config;
     config.particles.count = 150;
     config.box.width_x = 0.05;
     config.box.width_y = 0.05;
     config.box.height = 0.25;
-    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
-    settings.threads = 2;
-    Simulation s(settings);
-    s.insert_particles(insertion_settings(config));
+    return config;
+}
+
+TEST(WarmStart, EveryContactOfAPourIsTheFullSearchsAtItsPoses) {
+    // forming_bed(): while the bed forms, after each
+    // step every pair contact the engine holds (most of them warm-started) equals the full search
+    // at the poses of that step, and contacts.csv's label is collide's there.
+    const Config config = forming_bed();
+    Simulation s = make_pour(config, 2);
     while (s.time() < 0.3) s.step();
+    const PeriodicBox box = s.settings().box;
     s.reset_timings();
     int compared = 0;
     for (int k = 0; k < 40; ++k) {
         s.step();
         for (const PairContact& c : s.pair_contacts()) {
             const Vec3 x_i = s.positions()[c.i];
-            const Vec3 x_j = x_i + settings.box.minimum_image(s.positions()[c.j] - x_i);
+            const Vec3 x_j = x_i + box.minimum_image(s.positions()[c.j] - x_i);
             const Cylinder ci{s.radii()[c.i], s.lengths()[c.i]};
             const Cylinder cj{s.radii()[c.j], s.lengths()[c.j]};
             const Vec3 a_i = normalized(axis(Pose{x_i, s.orientations()[c.i]}));
@@ -211,23 +212,15 @@ TEST(WarmStart, AResumeWhereContactsHoldCertificatesGivesTheSameBits) {
     // The warm start's state (each contact's level and zones) travels in the checkpoint: a forming
     // bed stopped where most contacts hold a certificate and resumed from the checkpoint's bytes,
     // on another thread count, goes on to the same bits as the uninterrupted run.
-    Config config;
-    config.particles.count = 150;
-    config.box.width_x = 0.05;
-    config.box.width_y = 0.05;
-    config.box.height = 0.25;
-    SimulationSettings settings = simulation_settings(config, choose_time_step(config));
-    settings.threads = 2;
-    Simulation whole(settings);
-    whole.insert_particles(insertion_settings(config));
+    const Config config = forming_bed();
+    Simulation whole = make_pour(config, 2);
     while (whole.time() < 0.3) whole.step();
     int certified = 0;
     for (const PairContact& c : whole.pair_contacts()) certified += std::isfinite(c.warm.level);
     ASSERT_GT(certified, static_cast<int>(whole.pair_contacts().size()) / 4)
         << certified << " of " << whole.pair_contacts().size();
     const std::string bytes = io::serialize_checkpoint({to_toml(config), 1.0, whole.state()});
-    settings.threads = 1;
-    Simulation resumed(settings);
+    Simulation resumed(testing::pour_settings(config, 1));
     resumed.restore(io::parse_checkpoint(bytes, "memory").state);
     for (int k = 0; k < 200; ++k) {
         whole.step();
